@@ -1,0 +1,1 @@
+"""Dense grids of a scene spec: voxelization, coarse structure grids, ray carving."""

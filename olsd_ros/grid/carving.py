@@ -1,0 +1,77 @@
+"""Tri-state visibility {unknown, free, occupied} by ray carving from the sensor origin.
+
+Each finite point casts a ray from the sensor (0, 0, 0) to its hit; voxels the ray passes
+through before the hit voxel are free, hit voxels are occupied, the rest unknown. Rays are
+sampled at `step` (default half a voxel) only where they cross the volume, in chunks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from olsd_ros.grid.voxelize import block_any, check_points, linear_index, occupancy
+from olsd_ros.spec import SceneSpec
+
+UNKNOWN, FREE, OCCUPIED = 0, 1, 2
+
+
+def _ray_box_interval(dirs: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Entry and exit distance along unit rays from the origin through the box (slab method)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / dirs
+        t_a, t_b = lower * inv, upper * inv
+    t_near = np.nan_to_num(np.minimum(t_a, t_b), nan=-np.inf)
+    t_far = np.nan_to_num(np.maximum(t_a, t_b), nan=np.inf)
+    return np.maximum(t_near.max(axis=1), 0.0), t_far.min(axis=1)
+
+
+def free_space(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, step: float | None = None,
+               chunk: int = 4_000_000, voxel_version: str = "1.1") -> np.ndarray:
+    """bool [X, Y, Z]: voxels crossed by at least one ray before its hit (hit voxels not excluded)."""
+    xyz = check_points(points)
+    xyz = xyz[np.isfinite(xyz).all(axis=1)]
+    rng = np.linalg.norm(xyz, axis=1)
+    ok = (rng > 1e-3) & (rng <= max_range)
+    xyz, rng = xyz[ok], rng[ok]
+    dirs = xyz / rng[:, None]
+    step = spec.voxel_size * 0.5 if step is None else step
+    shift = spec.voxel_size if voxel_version == "1.0" else 0.0
+    lower = spec.lower - np.array([0.0, 0.0, shift])
+    t0, t1 = _ray_box_interval(dirs, lower, spec.upper - np.array([0.0, 0.0, shift]))
+    t1 = np.minimum(t1, rng - spec.voxel_size * 0.5)  # stop short of the hit itself
+    n = np.maximum(np.ceil((t1 - t0) / step), 0).astype(np.int64)
+    rays = np.nonzero(n)[0]
+    free = np.zeros(int(np.prod(spec.grid)), dtype=bool)
+    grid = np.asarray(spec.grid)
+    ends = np.cumsum(n[rays])
+    start = 0
+    while start < len(rays):
+        stop = int(np.searchsorted(ends, (ends[start - 1] if start else 0) + chunk, side="right"))
+        stop = max(stop, start + 1)
+        sel = rays[start:stop]
+        counts = n[sel]
+        ray_of = np.repeat(sel, counts)
+        offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        t = t0[ray_of] + (offset + 0.5) * step
+        pos = dirs[ray_of] * t[:, None]
+        idx = np.floor((pos - lower) / spec.voxel_size).astype(np.int64)
+        inside = ((idx >= 0) & (idx < grid)).all(axis=1)
+        free[linear_index(idx[inside], spec.grid)] = True
+        start = stop
+    return free.reshape(spec.grid)
+
+
+def tri_state(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
+              voxel_version: str = "1.1") -> np.ndarray:
+    """uint8 [X, Y, Z] in {UNKNOWN, FREE, OCCUPIED} at the fine level."""
+    occ = occupancy(points, spec, voxel_version)
+    state = np.where(free_space(points, spec, max_range, voxel_version=voxel_version), FREE, UNKNOWN)
+    state[occ] = OCCUPIED
+    return state.astype(np.uint8)
+
+
+def coarse_tri_state(fine_state: np.ndarray, spec: SceneSpec) -> np.ndarray:
+    """uint8 [32, 32, 16]: OCCUPIED if any voxel of the cell is hit, else FREE if a ray crossed it."""
+    occ = block_any(fine_state == OCCUPIED, spec.coarse_factor)
+    free = block_any(fine_state == FREE, spec.coarse_factor)
+    return np.where(occ, OCCUPIED, np.where(free, FREE, UNKNOWN)).astype(np.uint8)

@@ -1,0 +1,96 @@
+"""Points (sensor frame, m) -> occupancy and semantic grids of a SceneSpec. Vectorized numpy.
+
+`voxel_version="1.0"` reproduces SemanticKITTI voxel data v1.0, whose content sits one voxel
+higher in z than a plain voxelization (layer 0 empty, top layer dropped); "1.1" is plain.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from olsd_ros.errors import DataFormatError
+from olsd_ros.spec import SceneSpec
+from olsd_ros.taxonomy import IGNORE
+
+VOXEL_VERSIONS = ("1.0", "1.1")
+
+
+def check_points(points: np.ndarray, source: str = "points") -> np.ndarray:
+    """float64 [N, 3] view of the x, y, z columns of [N, >=3]; DataFormatError otherwise."""
+    points = np.asarray(points)
+    if points.ndim != 2 or points.shape[1] < 3:
+        raise DataFormatError(f"{source}: expected [N, >=3] x, y, z, got shape {points.shape}")
+    return points[:, :3].astype(np.float64)
+
+
+def voxel_indices(points: np.ndarray, spec: SceneSpec, voxel_version: str = "1.1") -> tuple[np.ndarray, np.ndarray]:
+    """Integer voxel indices int64 [M, 3] of the points inside the volume, and the bool [N] keep mask.
+
+    Non-finite points are dropped (never raise); the v1.0 shift moves indices up one in z.
+    """
+    if voxel_version not in VOXEL_VERSIONS:
+        raise DataFormatError(f"voxel_version must be one of {VOXEL_VERSIONS}, got {voxel_version!r}")
+    xyz = check_points(points)
+    with np.errstate(invalid="ignore"):
+        idx = np.floor((xyz - spec.lower) / spec.voxel_size)
+    if voxel_version == "1.0":
+        idx[:, 2] += 1
+    finite = np.isfinite(idx).all(axis=1)
+    keep = finite.copy()
+    keep[finite] = ((idx[finite] >= 0) & (idx[finite] < np.asarray(spec.grid))).all(axis=1)
+    return idx[keep].astype(np.int64), keep
+
+
+def linear_index(idx: np.ndarray, shape: tuple[int, int, int]) -> np.ndarray:
+    """x-outermost, z-fastest linear index of int [M, 3]."""
+    return (idx[:, 0] * shape[1] + idx[:, 1]) * shape[2] + idx[:, 2]
+
+
+def occupancy(points: np.ndarray, spec: SceneSpec, voxel_version: str = "1.1") -> np.ndarray:
+    """bool [X, Y, Z]: voxels holding at least one point."""
+    idx, _ = voxel_indices(points, spec, voxel_version)
+    grid = np.zeros(int(np.prod(spec.grid)), dtype=bool)
+    grid[linear_index(idx, spec.grid)] = True
+    return grid.reshape(spec.grid)
+
+
+def semantic_grid(points: np.ndarray, learning_labels: np.ndarray, spec: SceneSpec,
+                  voxel_version: str = "1.1") -> np.ndarray:
+    """uint8 [X, Y, Z] learning ids: the majority label of each voxel's points (0 = empty).
+
+    Unlabeled points (id 0) do not vote; a voxel hit only by unlabeled points is IGNORE (255).
+    Ties go to the smaller id.
+    """
+    labels = np.asarray(learning_labels)
+    if labels.ndim != 1 or len(labels) != len(points):
+        raise DataFormatError(f"labels: expected [{len(points)}] (one per point), got shape {labels.shape}")
+    idx, keep = voxel_indices(points, spec, voxel_version)
+    lin = linear_index(idx, spec.grid)
+    lab = labels[keep].astype(np.int64)
+    size = int(np.prod(spec.grid))
+    grid = np.zeros(size, dtype=np.uint8)
+    grid[lin] = IGNORE
+    voting = lab > 0
+    if voting.any():
+        keys, counts = np.unique(lin[voting] * 256 + lab[voting], return_counts=True)
+        vox, cls = keys // 256, keys % 256
+        # sort by voxel, then count descending, then class ascending; take the first row per voxel
+        order = np.lexsort((cls, -counts, vox))
+        vox, cls = vox[order], cls[order]
+        first = np.r_[True, vox[1:] != vox[:-1]]
+        grid[vox[first]] = cls[first]
+    return grid.reshape(spec.grid)
+
+
+def block_any(grid: np.ndarray, factor: tuple[int, int, int]) -> np.ndarray:
+    """bool [X/fx, Y/fy, Z/fz]: True where any voxel of the block is True."""
+    x, y, z = grid.shape
+    fx, fy, fz = factor
+    return grid.reshape(x // fx, fx, y // fy, fy, z // fz, fz).any(axis=(1, 3, 5))
+
+
+def coarse_occupancy(occ: np.ndarray, spec: SceneSpec) -> np.ndarray:
+    """bool [32, 32, 16]: the split grid (octree depth-5 non-empty flags) of a fine occupancy."""
+    if occ.shape != spec.grid:
+        raise DataFormatError(f"occupancy shape {occ.shape} does not match the {spec.name} grid {spec.grid}")
+    return block_any(occ, spec.coarse_factor)
