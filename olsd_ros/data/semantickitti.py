@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -124,7 +125,7 @@ def write_poses(path: PathLike, poses: np.ndarray) -> None:
 
 
 def read_calib(path: PathLike) -> dict[str, np.ndarray]:
-    """Calibration matrices as 4x4 float64, keyed P0..P3 and Tr (velodyne -> camera)."""
+    """Calibration matrices as 4x4 float64, keyed as in the file (P0..P3, Tr = velodyne -> camera)."""
     calib: dict[str, np.ndarray] = {}
     for i, row in enumerate(_read_text_rows(path, "calib")):
         key, _, values = row.partition(":")
@@ -134,9 +135,25 @@ def read_calib(path: PathLike) -> dict[str, np.ndarray]:
         mat = np.eye(4)
         mat[:3, :4] = np.array(numbers, dtype=np.float64).reshape(3, 4)
         calib[key.strip()] = mat
-    if "Tr" not in calib:
-        raise DataFormatError(f"{path}: no 'Tr' (velodyne -> camera) entry")
     return calib
+
+
+# KITTI's nominal velodyne -> camera rotation (x forward, y left, z up -> z forward, x right, y down)
+NOMINAL_TR_VELO_TO_CAM = np.array([[0.0, -1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [1.0, 0.0, 0.0, 0.0],
+                                   [0.0, 0.0, 0.0, 1.0]])
+
+
+def velo_to_cam(calib: dict[str, np.ndarray], source: PathLike = "calib.txt") -> np.ndarray:
+    """`Tr` of a calibration, or the nominal KITTI axis permutation (with a warning) where it is absent.
+
+    Some KITTI odometry downloads ship calib.txt with P0..P3 only; poses are then exact up to the
+    lever arm between camera and velodyne (about 0.3 m).
+    """
+    if "Tr" in calib:
+        return calib["Tr"]
+    warnings.warn(f"{source}: no 'Tr' (velodyne -> camera) entry; using KITTI's nominal axis permutation",
+                  stacklevel=2)
+    return NOMINAL_TR_VELO_TO_CAM.copy()
 
 
 def write_calib(path: PathLike, calib: dict[str, np.ndarray]) -> None:

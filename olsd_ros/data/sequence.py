@@ -44,8 +44,8 @@ class SequenceReader:
         self.frame_ids = sorted(int(p.stem) for p in velodyne.glob("*.bin"))
         if not self.frame_ids:
             raise DataFormatError(f"{velodyne}: no .bin scans")
-        calib = sk.read_calib(self.root / "calib.txt")
-        self.tr_velo_to_cam = calib["Tr"]
+        calib_path = self.root / "calib.txt"
+        self.tr_velo_to_cam = sk.velo_to_cam(sk.read_calib(calib_path), calib_path)
         poses = sk.read_poses(self.root / "poses.txt")
         self.times = sk.read_times(self.root / "times.txt")
         last = self.frame_ids[-1]

@@ -26,19 +26,24 @@ def check_points(points: np.ndarray, source: str = "points") -> np.ndarray:
 def voxel_indices(points: np.ndarray, spec: SceneSpec, voxel_version: str = "1.1") -> tuple[np.ndarray, np.ndarray]:
     """Integer voxel indices int64 [M, 3] of the points inside the volume, and the bool [N] keep mask.
 
-    Non-finite points are dropped (never raise); the v1.0 shift moves indices up one in z.
+    Non-finite points are dropped (never raise). The v1.0 shift moves the indices of points inside
+    the plain volume up one in z (so layer 0 stays empty and the top layer falls out).
     """
     if voxel_version not in VOXEL_VERSIONS:
         raise DataFormatError(f"voxel_version must be one of {VOXEL_VERSIONS}, got {voxel_version!r}")
     xyz = check_points(points)
     with np.errstate(invalid="ignore"):
         idx = np.floor((xyz - spec.lower) / spec.voxel_size)
-    if voxel_version == "1.0":
-        idx[:, 2] += 1
     finite = np.isfinite(idx).all(axis=1)
     keep = finite.copy()
     keep[finite] = ((idx[finite] >= 0) & (idx[finite] < np.asarray(spec.grid))).all(axis=1)
-    return idx[keep].astype(np.int64), keep
+    idx = idx[keep].astype(np.int64)
+    if voxel_version == "1.0":
+        idx[:, 2] += 1
+        top = idx[:, 2] < spec.grid[2]
+        keep[np.flatnonzero(keep)[~top]] = False
+        idx = idx[top]
+    return idx, keep
 
 
 def linear_index(idx: np.ndarray, shape: tuple[int, int, int]) -> np.ndarray:

@@ -1,0 +1,95 @@
+import numpy as np
+import pytest
+
+from olsd_ros.data import semantickitti as sk
+from olsd_ros.errors import DataFormatError
+from olsd_ros.grid import carving
+from olsd_ros.grid import voxelize as vz
+from olsd_ros.spec import KITTI
+from olsd_ros.taxonomy import IGNORE, SEMANTIC_KITTI
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / (a | b).sum())
+
+
+@pytest.mark.parametrize("frame", [0, 5])
+def test_reproduces_official_voxels_v10(kitti_seq, frame):
+    scan = sk.read_scan(kitti_seq / "velodyne" / f"{frame:06d}.bin")
+    ref = sk.read_voxel_bits(kitti_seq / "voxels" / f"{frame:06d}.bin", KITTI.grid)
+    assert iou(vz.occupancy(scan, KITTI, "1.0"), ref) >= 0.99
+    assert iou(vz.occupancy(scan, KITTI, "1.1"), ref) < 0.5
+    assert not vz.occupancy(scan, KITTI, "1.0")[:, :, 0].any()
+
+
+def test_cli_voxelize_matches_official(tmp_path, kitti_seq):
+    from olsd_ros.cli.main import main
+
+    out = tmp_path / "000000.bin"
+    rc = main(["voxelize", str(kitti_seq / "velodyne" / "000000.bin"), "--voxel-version", "1.0",
+               "--labels", str(kitti_seq / "labels" / "000000.label"), "--out", str(out)])
+    assert rc == 0
+    ref = sk.read_voxel_bits(kitti_seq / "voxels" / "000000.bin", KITTI.grid)
+    assert iou(sk.read_voxel_bits(out, KITTI.grid), ref) >= 0.99
+    labels = sk.read_voxel_labels(out.with_suffix(".label"), KITTI.grid)
+    assert {40, 50, 70} <= set(np.unique(labels).tolist())
+    assert main(["voxelize", str(tmp_path / "nope.bin"), "--out", str(out)]) == 2
+
+
+def test_majority_label_and_ignore():
+    pts = np.array([[0.05, 0.05, -1.95]] * 3 + [[0.25, 0.05, -1.95]] * 2 + [[0.45, 0.05, -1.95]])
+    lab = np.array([9, 9, 1, 0, 0, 1], dtype=np.uint8)
+    grid = vz.semantic_grid(pts, lab, KITTI)
+    assert grid[0, 128, 0] == 9 and grid[1, 128, 0] == IGNORE and grid[2, 128, 0] == 1
+    assert (grid > 0).sum() == 3
+    tie = vz.semantic_grid(pts[:2], np.array([13, 9]), KITTI)
+    assert tie[0, 128, 0] == 9
+    with pytest.raises(DataFormatError, match="one per point"):
+        vz.semantic_grid(pts, lab[:2], KITTI)
+
+
+def test_semantic_grid_real_scan(kitti_seq):
+    scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")
+    learn = SEMANTIC_KITTI.to_learning(sk.read_point_labels(kitti_seq / "labels" / "000000.label"))
+    grid = vz.semantic_grid(scan, learn, KITTI)
+    assert ((grid > 0) == vz.occupancy(scan, KITTI)).all()
+    counts = np.bincount(grid[(grid > 0) & (grid < IGNORE)], minlength=20)
+    assert counts[[9, 13, 15]].min() > 500  # road, building, vegetation
+
+
+def test_non_finite_and_out_of_range_points_dropped():
+    pts = np.array([[np.nan, 0, 0], [np.inf, 1, 1], [100.0, 0, 0], [-1.0, 0, 0], [1.0, 0.0, 0.0]])
+    occ = vz.occupancy(pts, KITTI)
+    assert occ.sum() == 1 and occ[5, 128, 10]
+    with pytest.raises(DataFormatError):
+        vz.occupancy(np.zeros((4, 2)), KITTI)
+
+
+def test_coarse_occupancy():
+    occ = np.zeros(KITTI.grid, dtype=bool)
+    occ[8, 15, 3] = True
+    coarse = vz.coarse_occupancy(occ, KITTI)
+    assert coarse.shape == (32, 32, 16) and coarse.sum() == 1 and coarse[1, 1, 1]
+
+
+def test_ray_carving_single_ray():
+    pts = np.array([[10.1, 0.1, 0.1]])  # straight ahead along +x from the sensor at (0, 0, 0)
+    state = carving.tri_state(pts, KITTI)
+    assert state[50, 128, 10] == carving.OCCUPIED
+    assert (state[:50, 128, 10] == carving.FREE).all()
+    assert (state[51:, 128, 10] == carving.UNKNOWN).all()
+    assert (state == carving.FREE).sum() == 50 and (state == carving.OCCUPIED).sum() == 1
+    coarse = carving.coarse_tri_state(state, KITTI)
+    assert coarse[6, 16, 5] == carving.OCCUPIED and (coarse[:6, 16, 5] == carving.FREE).all()
+    assert (coarse == carving.FREE).sum() == 6
+
+
+def test_ray_carving_real_scan_consistent(kitti_seq):
+    scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")
+    state = carving.tri_state(scan, KITTI)
+    occ = vz.occupancy(scan, KITTI)
+    assert ((state == carving.OCCUPIED) == occ).all()
+    free = state == carving.FREE
+    assert free.sum() > 5 * occ.sum()
+    # the ground below the road is never seen through: free space stays above the lowest hits
+    assert free[:, :, 0].sum() < 0.01 * free.sum()
