@@ -1,0 +1,34 @@
+"""Where shipped models live: `models/<scene>/` in the source tree or share/olsd_ros/models/ when installed."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from olsd_ros.errors import OlsdError
+
+STAGES = ("vae", "structure", "latent")
+
+
+def shipped_models_root() -> Path:
+    """The `models/` folder: beside the package in a source checkout, else under the install prefix."""
+    source = Path(__file__).resolve().parents[1] / "models"
+    if source.is_dir():
+        return source
+    return Path(sys.prefix) / "share" / "olsd_ros" / "models"
+
+
+def default_model_dir(scene: str) -> Path:
+    return shipped_models_root() / scene
+
+
+def check_model_dir(model_dir: str | Path) -> Path:
+    """The model dir if it holds every stage (`<stage>/config.yaml`); OlsdError naming what is missing."""
+    model_dir = Path(model_dir)
+    missing = [s for s in STAGES if not (model_dir / s / "config.yaml").is_file()]
+    if missing:
+        raise OlsdError(
+            f"model dir {model_dir} lacks the stage(s) {', '.join(missing)} (each needs <stage>/config.yaml "
+            f"and weights): train them with `olsd train <stage> --config ...` or point model_dir at trained models"
+        )
+    return model_dir

@@ -1,0 +1,1 @@
+"""Pictures: bird's-eye views of scans and semantic voxel grids (matplotlib, Agg)."""
