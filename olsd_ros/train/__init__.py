@@ -1,0 +1,1 @@
+"""Training: one trainer for every stage (VAE, structure diffusion, latent diffusion)."""

@@ -1,0 +1,93 @@
+"""Training configs: a YAML file with `stage`, `spec`, `seed`, `device`, `data`, `model`, `train`, `out`."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import torch
+import yaml
+
+from olsd_ros.errors import OlsdError
+
+
+class ConfigError(OlsdError):
+    """A training config is missing a key, has an unknown one, or a value of the wrong kind."""
+
+
+@dataclass
+class OptimConfig:
+    steps: int = 1000
+    batch_size: int = 2
+    lr: float = 1e-3
+    weight_decay: float = 0.01
+    betas: tuple[float, float] = (0.9, 0.99)
+    warmup_steps: int = 50
+    grad_clip: float = 1.0
+    ema_decay: float = 0.999
+    num_workers: int = 2
+    eval_every: int = 250
+    ckpt_every: int = 250
+    log_every: int = 10
+    eval_batches: int = 8
+
+
+@dataclass
+class TrainConfig:
+    stage: str
+    spec: str = "kitti"
+    seed: int = 0
+    device: str = "auto"
+    data: dict[str, Any] = field(default_factory=dict)
+    model: dict[str, Any] = field(default_factory=dict)
+    train: OptimConfig = field(default_factory=OptimConfig)
+    out: str = "runs/default"
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["train"]["betas"] = list(self.train.betas)
+        return d
+
+
+def _build(cls: type, values: dict[str, Any], where: str) -> Any:
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
+    return cls(**values)
+
+
+def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> TrainConfig:
+    """Parse a YAML training config; `overrides` replace top-level keys (e.g. out, device)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such config file")
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    raw.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    if "stage" not in raw:
+        raise ConfigError(f"{path}: missing 'stage' (vae, structure or latent)")
+    train = raw.pop("train", {}) or {}
+    if "betas" in train:
+        train["betas"] = tuple(train["betas"])
+    try:
+        cfg = _build(TrainConfig, raw, str(path))
+        cfg.train = _build(OptimConfig, train, f"{path}: train")
+    except TypeError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+    return cfg
+
+
+def resolve_device(name: str) -> torch.device:
+    """'auto' -> cuda when available else cpu; otherwise the named device (error if CUDA is absent)."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    if name.startswith("cuda") and not torch.cuda.is_available():
+        raise ConfigError(f"device {name!r} requested but CUDA is not available; use 'cpu' or 'auto'")
+    try:
+        return torch.device(name)
+    except RuntimeError:
+        raise ConfigError(f"unknown device {name!r}; use auto, cpu or cuda[:N]") from None

@@ -1,0 +1,94 @@
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+import yaml
+from toy_task import ToyTask
+
+from olsd_ros.train.checkpoint import CheckpointError, load_model
+from olsd_ros.train.config import ConfigError, load_config
+from olsd_ros.train.sampler import VirtualIndexSampler
+from olsd_ros.train.trainer import Trainer
+
+HERE = Path(__file__).resolve().parent
+
+
+def write_config(path: Path, out: Path, steps: int = 60, workers: int = 0) -> Path:
+    cfg = {"stage": "toy", "spec": "kitti", "seed": 3, "device": "cpu", "out": str(out),
+           "train": {"steps": steps, "batch_size": 8, "lr": 0.01, "warmup_steps": 5, "ema_decay": 0.9,
+                     "num_workers": workers, "eval_every": 20, "ckpt_every": 20, "log_every": 10}}
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+def test_sampler_is_seeded_sharded_and_resumable():
+    full = VirtualIndexSampler(10, seed=1)
+    it = iter(full)
+    first = [next(it) for _ in range(25)]
+    assert sorted(v % 10 for v in first[:10]) == list(range(10)) and first[10] >= 10
+    it = iter(VirtualIndexSampler(10, seed=1, start=13))
+    assert [next(it) for _ in range(12)] == first[13:25]
+    r0, r1 = iter(VirtualIndexSampler(10, 1, 0, 2)), iter(VirtualIndexSampler(10, 1, 1, 2))
+    a, b = [next(r0) for _ in range(5)], [next(r1) for _ in range(5)]
+    assert not set(a) & set(b) and len(set(a) | set(b)) == 10
+
+
+def test_trains_exports_and_verifies(tmp_path):
+    cfg = load_config(write_config(tmp_path / "c.yaml", tmp_path / "run", workers=2))
+    model_dir = Trainer(cfg, ToyTask(), progress=False).fit()
+    records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    evals = [r["val/mse"] for r in records if "val/mse" in r]
+    assert len(evals) == 3 and evals[-1] < 0.5 * evals[0]
+    config, state = load_model(model_dir, "toy", "kitti")
+    assert config["provenance"]["steps"] == 60 and config["model"] == {"hidden": 16}
+    assert set(state) == set(ToyTask().build_model().state_dict())
+    with pytest.raises(CheckpointError, match="expected 'vae'"):
+        load_model(model_dir, "vae")
+    with pytest.raises(CheckpointError, match="indoor"):
+        load_model(model_dir, "toy", "indoor")
+    weights = model_dir / "model.safetensors"
+    weights.write_bytes(weights.read_bytes()[:-10])
+    with pytest.raises(CheckpointError, match="sha256"):
+        load_model(model_dir, "toy")
+
+
+def test_resume_matches_uninterrupted_run(tmp_path):
+    straight = Trainer(load_config(write_config(tmp_path / "a.yaml", tmp_path / "a")), ToyTask(), progress=False)
+    straight.fit()
+    def interrupt(metrics: dict) -> None:
+        if metrics["step"] == 40:
+            raise KeyboardInterrupt  # after the step-20 checkpoint, before the step-40 one
+
+    cfg_b = write_config(tmp_path / "b.yaml", tmp_path / "b")
+    with pytest.raises(KeyboardInterrupt):
+        Trainer(load_config(cfg_b), ToyTask(), progress=False).fit(on_eval=interrupt)
+    resumed = Trainer(load_config(cfg_b), ToyTask(), progress=False)
+    resumed.fit(resume=True)
+    assert resumed.step == 60
+    evals = [json.loads(x)["step"] for x in (tmp_path / "b" / "metrics.jsonl").read_text().splitlines() if "val/" in x]
+    assert evals == [20, 40, 40, 60]  # the second run started from the step-20 checkpoint, not from scratch
+    for a, b in zip(straight.model.state_dict().values(), resumed.model.state_dict().values(), strict=True):
+        torch.testing.assert_close(a, b)
+
+
+def test_config_errors(tmp_path):
+    (tmp_path / "bad.yaml").write_text("stage: vae\ntrain: {stepz: 3}\n")
+    with pytest.raises(ConfigError, match="stepz"):
+        load_config(tmp_path / "bad.yaml")
+    with pytest.raises(ConfigError, match="no such"):
+        load_config(tmp_path / "missing.yaml")
+
+
+def test_torchrun_two_processes(tmp_path):
+    torchrun = shutil.which("torchrun", path=str(Path(sys.executable).parent))
+    assert torchrun, "torchrun missing from the venv"
+    cfg = write_config(tmp_path / "c.yaml", tmp_path / "ddp", steps=20)
+    result = subprocess.run([torchrun, "--standalone", "--nproc_per_node", "2", str(HERE / "toy_task.py"), str(cfg)],
+                            capture_output=True, text=True, timeout=240, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    config, _ = load_model(tmp_path / "ddp" / "model", "toy")
+    assert config["provenance"]["world_size"] == 2 and config["provenance"]["steps"] == 20
