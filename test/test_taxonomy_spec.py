@@ -3,7 +3,7 @@ import pytest
 
 from olsd_ros.errors import DataFormatError, SpecError
 from olsd_ros.spec import INDOOR_SPEC, KITTI, get_spec
-from olsd_ros.taxonomy import INDOOR, IGNORE, KITTI_LEARNING_MAP, KITTI_RAW_NAMES, SEMANTIC_KITTI
+from olsd_ros.taxonomy import IGNORE, INDOOR, KITTI_LEARNING_MAP, KITTI_RAW_NAMES, SEMANTIC_KITTI
 
 
 def test_kitti_spec_numbers():
