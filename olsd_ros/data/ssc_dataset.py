@@ -1,0 +1,59 @@
+"""Datasets of SemanticKITTI-layout sequences for training: ground-truth voxel frames.
+
+Items are indexed by virtual index (see olsd_ros.train.sampler): item = v % len, and v seeds
+the augmentation (a random mirror in y, which keeps driving scenes plausible).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.utils.data import Dataset
+
+from olsd_ros.data import semantickitti as sk
+from olsd_ros.errors import DataFormatError
+from olsd_ros.spec import SceneSpec
+
+
+@dataclass(frozen=True)
+class VoxelFrame:
+    sequence: str
+    frame: int
+    label_path: Path
+
+
+def list_voxel_frames(root: str | Path, sequences: list[str]) -> list[VoxelFrame]:
+    """Every `sequences/<seq>/voxels/NNNNNN.label` under `root`, sorted; DataFormatError if none."""
+    root = Path(root)
+    frames = [VoxelFrame(seq, int(p.stem), p)
+              for seq in sequences for p in sorted((root / "sequences" / seq / "voxels").glob("*.label"))]
+    if not frames:
+        raise DataFormatError(f"{root}: no voxels/*.label ground truth in sequences {sequences}; "
+                              "make data with `olsd synth` or point data.root at SemanticKITTI")
+    return frames
+
+
+class SemanticGridDataset(Dataset):
+    """Ground-truth semantic grids: uint8 learning ids [X, Y, Z] (0 = empty, 255 = ignore)."""
+
+    def __init__(self, root: str | Path, sequences: list[str], spec: SceneSpec, augment: bool = True,
+                 seed: int = 0) -> None:
+        self.frames = list_voxel_frames(root, sequences)
+        self.spec, self.augment, self.seed = spec, augment, seed
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    def load(self, i: int) -> np.ndarray:
+        f = self.frames[i]
+        raw = sk.read_voxel_labels(f.label_path, self.spec.grid)
+        return self.spec.taxonomy.to_learning(raw, str(f.label_path))
+
+    def __getitem__(self, v: int) -> torch.Tensor:
+        grid = self.load(v % len(self.frames))
+        if self.augment and np.random.default_rng((self.seed, v)).random() < 0.5:
+            grid = grid[:, ::-1].copy()
+        return torch.from_numpy(np.ascontiguousarray(grid))

@@ -1,0 +1,1 @@
+"""Evaluation: the official SemanticKITTI SSC metric and the offline harness."""
