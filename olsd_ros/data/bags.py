@@ -1,0 +1,327 @@
+"""KITTI-style ROS 2 bags (rosbags): written from a SemanticKITTI sequence, read back for evaluation.
+
+A bag holds sensor_msgs/PointCloud2 scans (float32 x, y, z, intensity, 16-byte points; with labels a uint32
+`label` field, 20-byte points), `/tf` (odom -> sensor: the velodyne pose in the first velodyne frame) and
+`/tf_static` (sensor -> camera, from calib.txt Tr; transient-local QoS, as rosbag2 records it).
+Header stamps and bag timestamps are `epoch_ns + times.txt`, in ns.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sqlite3
+import struct
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from olsd_ros.data import pointcloud2 as pc2
+from olsd_ros.data import semantickitti as sk
+from olsd_ros.data.sequence import SequenceReader
+from olsd_ros.errors import DataFormatError, OlsdError
+
+KITTI_EPOCH_NS = 1_317_600_000 * 10**9
+"""Default stamp of times.txt t = 0: 2011-10-03 00:00:00 UTC (KITTI odometry 00 was recorded that day)."""
+
+CLOUD_TYPE = "sensor_msgs/msg/PointCloud2"
+TF_TYPE = "tf2_msgs/msg/TFMessage"
+STORAGES = ("mcap", "sqlite3")
+
+
+def _typestore() -> Any:
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+def _qos(transient_local: bool) -> Any:
+    """Reliable keep-last QoS; transient-local depth 1 for latched topics, volatile depth 10 otherwise."""
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+
+    durability = QosDurability.TRANSIENT_LOCAL if transient_local else QosDurability.VOLATILE
+    default = QosTime(0, 0)
+    return Qos(QosHistory.KEEP_LAST, 1 if transient_local else 10, QosReliability.RELIABLE, durability,
+               default, default, QosLiveliness.AUTOMATIC, default, False)
+
+
+def matrix_to_quaternion(matrix: np.ndarray) -> np.ndarray:
+    """Unit quaternion (x, y, z, w), w >= 0, nearest to the rotation of a [4, 4] or [3, 3] matrix."""
+    r = np.asarray(matrix, dtype=np.float64)[:3, :3]
+    k = np.array([
+        [r[0, 0] - r[1, 1] - r[2, 2], r[1, 0] + r[0, 1], r[2, 0] + r[0, 2], r[2, 1] - r[1, 2]],
+        [r[1, 0] + r[0, 1], r[1, 1] - r[0, 0] - r[2, 2], r[2, 1] + r[1, 2], r[0, 2] - r[2, 0]],
+        [r[2, 0] + r[0, 2], r[2, 1] + r[1, 2], r[2, 2] - r[0, 0] - r[1, 1], r[1, 0] - r[0, 1]],
+        [r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1], r[0, 0] + r[1, 1] + r[2, 2]],
+    ]) / 3.0
+    q = np.linalg.eigh(k)[1][:, -1]
+    return q if q[3] >= 0 else -q
+
+
+def quaternion_to_matrix(translation: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
+    """[4, 4] transform from a translation (x, y, z) in m and a quaternion (x, y, z, w)."""
+    x, y, z, w = np.asarray(quaternion, dtype=np.float64) / np.linalg.norm(quaternion)
+    out = np.eye(4)
+    out[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    out[:3, 3] = translation
+    return out
+
+
+class _Messages:
+    """Builders of the rosbags message objects the writer needs."""
+
+    def __init__(self, typestore: Any) -> None:
+        self.types = typestore.types
+
+    def header(self, stamp_ns: int, frame_id: str) -> Any:
+        t = self.types
+        stamp = t["builtin_interfaces/msg/Time"](sec=stamp_ns // 10**9, nanosec=stamp_ns % 10**9)
+        return t["std_msgs/msg/Header"](stamp=stamp, frame_id=frame_id)
+
+    def cloud(self, stamp_ns: int, frame_id: str, cloud: pc2.PointCloud) -> Any:
+        field = self.types["sensor_msgs/msg/PointField"]
+        return self.types[CLOUD_TYPE](
+            header=self.header(stamp_ns, frame_id), height=cloud.height, width=cloud.width,
+            fields=[field(name=f.name, offset=f.offset, datatype=f.datatype, count=f.count) for f in cloud.fields],
+            is_bigendian=cloud.is_bigendian, point_step=cloud.point_step, row_step=cloud.row_step,
+            data=np.frombuffer(cloud.data, dtype=np.uint8), is_dense=cloud.is_dense,
+        )
+
+    def tf(self, stamp_ns: int, parent: str, child: str, pose: np.ndarray) -> Any:
+        """TFMessage with one transform: `pose` [4, 4] of `child` in `parent`."""
+        t = self.types
+        (tx, ty, tz), (qx, qy, qz, qw) = pose[:3, 3], matrix_to_quaternion(pose)
+        transform = t["geometry_msgs/msg/Transform"](
+            translation=t["geometry_msgs/msg/Vector3"](x=float(tx), y=float(ty), z=float(tz)),
+            rotation=t["geometry_msgs/msg/Quaternion"](x=float(qx), y=float(qy), z=float(qz), w=float(qw)),
+        )
+        stamped = t["geometry_msgs/msg/TransformStamped"](
+            header=self.header(stamp_ns, parent), child_frame_id=child, transform=transform
+        )
+        return t[TF_TYPE](transforms=[stamped])
+
+
+@contextmanager
+def _atomic_dir(out_dir: Path, overwrite: bool) -> Iterator[Path]:
+    """Yield a not-yet-existing path, in a temp dir beside `out_dir`, that becomes `out_dir` on success."""
+    empty_dir = out_dir.is_dir() and not any(out_dir.iterdir())
+    if out_dir.exists() and not empty_dir:
+        if not (out_dir / "metadata.yaml").is_file():
+            raise OlsdError(f"{out_dir}: exists and is not a ROS 2 bag (no metadata.yaml); choose another path")
+        if not overwrite:
+            raise OlsdError(f"{out_dir}: a bag exists already; pass --overwrite (overwrite=True) to replace it")
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".part", dir=out_dir.parent))
+    try:
+        yield tmp / out_dir.name
+        if out_dir.exists():
+            os.replace(out_dir, tmp / "old")
+        os.replace(tmp / out_dir.name, out_dir)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, storage: str = "mcap",
+                    topic: str = "/velodyne_points", frame: str = "velodyne", odom_frame: str = "odom",
+                    with_labels: bool = False, *, camera_frame: str = "camera_gray_left",
+                    epoch_ns: int = KITTI_EPOCH_NS, overwrite: bool = False, progress: bool = True) -> Path:
+    """Write the scans of a SemanticKITTI sequence folder as a ROS 2 bag at `out_dir`; returns `out_dir`.
+
+    With `with_labels`, every scan needs its labels/NNNNNN.label (raw uint32 ids, in the `label` field).
+    """
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from tqdm import tqdm
+
+    if storage not in STORAGES:
+        raise OlsdError(f"unknown bag storage {storage!r}; expected one of {STORAGES}")
+    seq = SequenceReader(seq_dir)
+    out_dir = Path(out_dir)
+    typestore = _typestore()
+    build = _Messages(typestore)
+    stamps = [epoch_ns + round(float(seq.times[i]) * 1e9) for i in seq.frame_ids]
+    with _atomic_dir(out_dir, overwrite) as path:
+        writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin[storage.upper()])
+        with writer:
+            conns = {
+                name: writer.add_connection(name, msgtype, typestore=typestore, offered_qos_profiles=[_qos(latched)])
+                for name, msgtype, latched in ((topic, CLOUD_TYPE, False), ("/tf", TF_TYPE, False),
+                                               ("/tf_static", TF_TYPE, True))
+            }
+
+            def write(name: str, stamp: int, msg: Any) -> None:
+                writer.write(conns[name], stamp, typestore.serialize_cdr(msg, msg.__msgtype__))
+
+            write("/tf_static", stamps[0], build.tf(stamps[0], frame, camera_frame, np.linalg.inv(seq.tr_velo_to_cam)))
+            frames = tqdm(zip(seq.frame_ids, stamps, strict=True), total=len(seq), desc=f"bag {out_dir.name}",
+                          unit="scan", disable=not progress)
+            for frame_id, stamp in frames:
+                cloud = pc2.pack_columns(pc2.kitti_columns(*_scan_and_labels(seq.root, frame_id, with_labels)))
+                write(topic, stamp, build.cloud(stamp, frame, cloud))
+                write("/tf", stamp, build.tf(stamp, odom_frame, frame, seq.poses[frame_id]))
+    return out_dir
+
+
+def _scan_and_labels(root: Path, frame_id: int, with_labels: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    scan = sk.read_scan(root / "velodyne" / f"{frame_id:06d}.bin")
+    if not with_labels:
+        return scan, None
+    path = root / "labels" / f"{frame_id:06d}.label"
+    if not path.is_file():
+        raise DataFormatError(f"{path}: no labels for scan {frame_id}; write the bag without labels instead")
+    return scan, sk.read_point_labels(path, len(scan))
+
+
+_READ_ERRORS: tuple[type[BaseException], ...] = (
+    sqlite3.DatabaseError, struct.error, EOFError, KeyError, IndexError, UnicodeDecodeError,
+)
+"""What rosbags' storage plugins raise on damaged files, besides their own ReaderError."""
+
+
+@contextmanager
+def _open_bag(path: str | os.PathLike) -> Iterator[Any]:
+    """An open rosbags AnyReader; rosbags and storage errors become DataFormatError naming the bag."""
+    from rosbags.highlevel import AnyReader, AnyReaderError
+    from rosbags.rosbag2 import ReaderError
+
+    path = Path(path)
+    if not (path / "metadata.yaml").is_file():
+        raise DataFormatError(f"{path}: not a ROS 2 bag (no metadata.yaml)")
+    try:
+        with AnyReader([path], default_typestore=_typestore()) as reader:
+            yield reader
+    except (AnyReaderError, ReaderError, *_READ_ERRORS) as exc:
+        raise DataFormatError(
+            f"{path}: unreadable, truncated or corrupt bag ({type(exc).__name__}: {exc}); re-record or re-convert it"
+            " (the `mcap recover` tool can salvage the complete chunks of a truncated .mcap)"
+        ) from None
+
+
+def _storage(path: Path) -> str:
+    from ruamel.yaml import YAML
+
+    info = YAML(typ="safe").load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return str(info["storage_identifier"])
+
+
+def bag_info(path: str | os.PathLike) -> dict[str, Any]:
+    """Storage, start/end stamps (ns), duration (s), message count and {topic: {type, count}} of a bag."""
+    with _open_bag(path) as reader:
+        count = reader.message_count
+        return {
+            "path": str(path),
+            "storage": _storage(Path(path)),
+            "start_ns": reader.start_time if count else None,
+            "end_ns": reader.end_time - 1 if count else None,
+            "duration_s": (reader.end_time - 1 - reader.start_time) / 1e9 if count else 0.0,
+            "message_count": count,
+            "topics": {name: {"type": info.msgtype, "count": info.msgcount}
+                       for name, info in sorted(reader.topics.items())},
+        }
+
+
+class CloudFrame(NamedTuple):
+    """One scan: header stamp (ns), frame id, xyz float32 [N, 3] m, intensity float32 [N] (0 when the cloud
+    has none), raw labels uint32 [N] or None. Non-finite points are kept (see pointcloud2.drop_non_finite)."""
+
+    stamp_ns: int
+    frame_id: str
+    xyz: np.ndarray
+    intensity: np.ndarray
+    labels: np.ndarray | None
+
+
+def _stamp_ns(header: Any) -> int:
+    return int(header.stamp.sec) * 10**9 + int(header.stamp.nanosec)
+
+
+def _cloud_topic(reader: Any, path: Path, topic: str | None) -> str:
+    clouds = sorted(name for name, info in reader.topics.items() if info.msgtype == CLOUD_TYPE)
+    if topic is None and len(clouds) == 1:
+        return clouds[0]
+    if topic is None:
+        raise DataFormatError(f"{path}: {len(clouds)} PointCloud2 topics {clouds}; name the one to read")
+    if topic not in clouds:
+        raise DataFormatError(f"{path}: no PointCloud2 topic {topic!r}; its PointCloud2 topics are {clouds}")
+    return topic
+
+
+def read_clouds(path: str | os.PathLike, topic: str | None = None) -> Iterator[CloudFrame]:
+    """The PointCloud2 scans of `topic` (default: the bag's only PointCloud2 topic), in bag order.
+
+    A corrupt or truncated bag yields the scans before the damage, then raises DataFormatError.
+    """
+    path = Path(path)
+    with _open_bag(path) as reader:
+        topic = _cloud_topic(reader, path, topic)
+        conns = [c for c in reader.connections if c.topic == topic]
+        for index, (conn, _, raw) in enumerate(reader.messages(connections=conns)):
+            msg = reader.deserialize(raw, conn.msgtype)
+            try:
+                points = pc2.read_points(msg)
+            except DataFormatError as exc:
+                raise DataFormatError(f"{path}: {topic} message {index}: {exc}") from None
+            intensity = np.zeros(len(points), np.float32) if points.intensity is None else points.intensity
+            yield CloudFrame(_stamp_ns(msg.header), msg.header.frame_id, points.xyz, intensity, points.label)
+
+
+@dataclass
+class Trajectory:
+    """Poses of `child` in `parent` from TF: stamps int64 [M] ns (increasing), translations [M, 3] m,
+    quaternions [M, 4] (x, y, z, w)."""
+
+    parent: str
+    child: str
+    stamps_ns: np.ndarray
+    translations: np.ndarray
+    quaternions: np.ndarray
+
+    def pose_at(self, stamp_ns: int) -> np.ndarray:
+        """[4, 4] pose at `stamp_ns`, interpolated (linear translation, slerp rotation) between TF stamps."""
+        stamps = self.stamps_ns
+        if not len(stamps) or stamp_ns < stamps[0] or stamp_ns > stamps[-1]:
+            span = f"{stamps[0]}..{stamps[-1]} ns" if len(stamps) else "no stamps"
+            raise DataFormatError(f"TF {self.parent} -> {self.child}: no pose at {stamp_ns} ns (TF covers {span})")
+        i = int(np.clip(np.searchsorted(stamps, stamp_ns, side="right") - 1, 0, max(len(stamps) - 2, 0)))
+        if len(stamps) == 1 or stamps[i] == stamp_ns:
+            return quaternion_to_matrix(self.translations[i], self.quaternions[i])
+        a = (stamp_ns - stamps[i]) / (stamps[i + 1] - stamps[i])
+        translation = (1 - a) * self.translations[i] + a * self.translations[i + 1]
+        return quaternion_to_matrix(translation, _slerp(self.quaternions[i], self.quaternions[i + 1], a))
+
+
+def _slerp(q0: np.ndarray, q1: np.ndarray, a: float) -> np.ndarray:
+    dot = float(np.dot(q0, q1))
+    if dot < 0:
+        q1, dot = -q1, -dot
+    if dot > 0.9995:
+        q = (1 - a) * q0 + a * q1
+        return q / np.linalg.norm(q)
+    theta = np.arccos(dot)
+    return (np.sin((1 - a) * theta) * q0 + np.sin(a * theta) * q1) / np.sin(theta)
+
+
+def read_trajectory(path: str | os.PathLike, parent: str = "odom", child: str = "velodyne") -> Trajectory:
+    """The direct `parent` -> `child` transforms of a bag's /tf and /tf_static (no chaining through frames)."""
+    path = Path(path)
+    rows: dict[int, np.ndarray] = {}
+    with _open_bag(path) as reader:
+        conns = [c for c in reader.connections if c.topic in ("/tf", "/tf_static") and c.msgtype == TF_TYPE]
+        for conn, _, raw in reader.messages(connections=conns):
+            for t in reader.deserialize(raw, conn.msgtype).transforms:
+                if t.header.frame_id.lstrip("/") == parent and t.child_frame_id.lstrip("/") == child:
+                    tr, rot = t.transform.translation, t.transform.rotation
+                    rows[_stamp_ns(t.header)] = np.array([tr.x, tr.y, tr.z, rot.x, rot.y, rot.z, rot.w])
+    if not rows:
+        raise DataFormatError(f"{path}: no TF transform {parent} -> {child} on /tf or /tf_static")
+    stamps = np.array(sorted(rows), dtype=np.int64)
+    table = np.array([rows[s] for s in stamps])
+    return Trajectory(parent, child, stamps, table[:, :3], table[:, 3:])
