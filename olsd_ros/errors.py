@@ -11,3 +11,7 @@ class DataFormatError(OlsdError, ValueError):
 
 class SpecError(OlsdError, ValueError):
     """An unknown preset, or arrays that do not match a scene spec."""
+
+
+class OutputExistsError(OlsdError, FileExistsError):
+    """An output path exists and would be overwritten without being asked to."""

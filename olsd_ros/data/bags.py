@@ -24,7 +24,7 @@ import numpy as np
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.data.sequence import SequenceReader
-from olsd_ros.errors import DataFormatError, OlsdError
+from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
 
 KITTI_EPOCH_NS = 1_317_600_000 * 10**9
 """Default stamp of times.txt t = 0: 2011-10-03 00:00:00 UTC (KITTI odometry 00 was recorded that day)."""
@@ -116,9 +116,9 @@ def _atomic_dir(out_dir: Path, overwrite: bool) -> Iterator[Path]:
     empty_dir = out_dir.is_dir() and not any(out_dir.iterdir())
     if out_dir.exists() and not empty_dir:
         if not (out_dir / "metadata.yaml").is_file():
-            raise OlsdError(f"{out_dir}: exists and is not a ROS 2 bag (no metadata.yaml); choose another path")
+            raise OutputExistsError(f"{out_dir}: exists and is not a ROS 2 bag (no metadata.yaml); choose another path")
         if not overwrite:
-            raise OlsdError(f"{out_dir}: a bag exists already; pass --overwrite (overwrite=True) to replace it")
+            raise OutputExistsError(f"{out_dir}: a bag exists already; pass --overwrite (overwrite=True) to replace it")
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".part", dir=out_dir.parent))
     try:
