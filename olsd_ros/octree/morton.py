@@ -15,13 +15,15 @@ MAX_DEPTH = 7  # bits per axis; keys use 3 * depth bits, batch indices sit above
 def encode(coord: torch.Tensor, depth: int) -> torch.Tensor:
     """Keys int64 [N] of integer coordinates int64 [N, 3] in [0, 2^depth)."""
     _check_depth(depth)
-    x, y, z = coord[:, 0], coord[:, 1], coord[:, 2]
-    key = torch.zeros_like(x)
-    for bit in range(depth):
-        key |= ((x >> bit) & 1) << (3 * bit + 2)
-        key |= ((y >> bit) & 1) << (3 * bit + 1)
-        key |= ((z >> bit) & 1) << (3 * bit)
-    return key
+    return (_spread(coord[:, 0]) << 2) | (_spread(coord[:, 1]) << 1) | _spread(coord[:, 2])
+
+
+def _spread(v: torch.Tensor) -> torch.Tensor:
+    """int64 [N] with bit i of v (< 2^10) moved to bit 3i (the classic magic-number bit interleave)."""
+    v = (v | (v << 16)) & 0x030000FF
+    v = (v | (v << 8)) & 0x0300F00F
+    v = (v | (v << 4)) & 0x030C30C3
+    return (v | (v << 2)) & 0x09249249
 
 
 def decode(key: torch.Tensor, depth: int) -> torch.Tensor:

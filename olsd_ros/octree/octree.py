@@ -5,7 +5,7 @@ Conventions (those of O-CNN):
 - the nodes of depth d+1 are exactly the 8 children of the split nodes of depth d, so a level is
   stored in octree order, sorted by (batch, Morton key), and siblings are 8 consecutive rows:
   the children of node i of depth d are rows child[d][i] .. child[d][i] + 7 of depth d+1;
-- `split[d][i]` says node i has children; it is True everywhere above full_depth and, built from
+- `split[d][i]` says node i has children; it is True at every depth < full_depth and, built from
   an occupancy, True iff any voxel of the node's cube is occupied. At the deepest level (no children)
   it is the non-empty flag: the occupancy when built from one, True for a freshly grown level
   (every child of a split node is a candidate) until `with_leaf_flags` sets it.
@@ -59,12 +59,14 @@ class Octree:
     def find(self, depth: int, batch_key: torch.Tensor) -> torch.Tensor:
         """Rows int64 [M] in level `depth` of the nodes with batch keys int64 [M]; -1 where absent."""
         keys = self.batch_key(depth)
-        pos = torch.searchsorted(keys, batch_key).clamp_(max=max(keys.shape[0] - 1, 0))
+        if keys.shape[0] == 0:
+            return torch.full_like(batch_key, -1)
+        pos = torch.searchsorted(keys, batch_key).clamp_(max=keys.shape[0] - 1)
         return torch.where(keys[pos] == batch_key, pos, torch.full_like(pos, -1))
 
     @classmethod
     def root(cls, batch_size: int, full_depth: int, device: torch.device | str | None = None) -> Octree:
-        """Depth 0 only: one root per scene, split (it has children unless full_depth is 0)."""
+        """Depth 0 only: one root per scene, flagged True (non-empty, as a freshly grown level)."""
         zeros = torch.zeros(batch_size, dtype=torch.int64, device=device)
         return cls(full_depth=full_depth, batch_size=batch_size, key=(zeros,),
                    coord=(torch.zeros(batch_size, 3, dtype=torch.int64, device=device),),
@@ -74,13 +76,13 @@ class Octree:
     def grow(self, split: torch.Tensor) -> Octree:
         """A copy one level deeper: the deepest level takes `split` (bool [N_depth]) and its split nodes get children.
 
-        The new level's flags are True (candidates). Above full_depth every node must split.
+        The new level's flags are True (candidates). At depths < full_depth every node must split.
         """
         d = self.depth
         if d + 1 > morton.MAX_DEPTH:
             raise ValueError(f"cannot grow past depth {morton.MAX_DEPTH}")
         if split.shape != self.key[d].shape:
-            raise ValueError(f"split flags of depth {d}: expected shape {tuple(self.key[d].shape)}, got {tuple(split.shape)}")
+            raise ValueError(f"split flags of depth {d}: expected [{self.num_nodes(d)}], got {tuple(split.shape)}")
         split = split.to(device=self.device, dtype=torch.bool)
         if d < self.full_depth and not bool(split.all()):
             raise ValueError(f"depth {d} < full depth {self.full_depth}: every node must split")
