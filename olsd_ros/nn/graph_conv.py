@@ -1,0 +1,67 @@
+"""Graph convolution on a dual octree graph: a per-edge-type mean of neighbours, then one matmul.
+
+Graph tensors (shared by all layers of `olsd_ros.nn`): x float [N, C]; edge_index int64 [2, E] with
+row 0 the source j and row 1 the target i (messages flow j -> i); edge_type int64 [E] in
+0..num_edge_types-1 (6 face directions + self = 6); node_type int64 [N] in 0..num_node_types-1.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+NUM_EDGE_TYPES = 7
+
+
+def typed_mean(x: torch.Tensor, edge_index: torch.Tensor, edge_type: torch.Tensor,
+               num_edge_types: int = NUM_EDGE_TYPES) -> torch.Tensor:
+    """[N, num_edge_types, C]: for each target and edge type, the mean of x over those edges (0 if none)."""
+    n, c = x.shape
+    src, dst = edge_index[0], edge_index[1]
+    slot = dst * num_edge_types + edge_type
+    total = x.new_zeros(n * num_edge_types, c).index_add_(0, slot, x.index_select(0, src))
+    count = torch.bincount(slot, minlength=n * num_edge_types).clamp_min_(1).to(x.dtype)
+    return (total / count[:, None]).view(n, num_edge_types, c)
+
+
+def with_node_type(x: torch.Tensor, node_type: torch.Tensor, num_node_types: int) -> torch.Tensor:
+    """[N, C + num_node_types]: x concatenated with the one-hot node type (x unchanged if num_node_types == 0)."""
+    if num_node_types == 0:
+        return x
+    return torch.cat([x, F.one_hot(node_type, num_node_types).to(x.dtype)], dim=1)
+
+
+class GraphConv(nn.Module):
+    """Dual octree graph conv: y_i = concat_t mean_{j ->_t i} [x_j, onehot(type_j)] @ W, W [T_e*(C+T_n), out_c].
+
+    Forward: x [N, in_c], edge_index [2, E], edge_type [E], node_type [N] -> [N, out_c]. No bias (a norm follows).
+    """
+
+    def __init__(self, in_c: int, out_c: int, num_edge_types: int = NUM_EDGE_TYPES, num_node_types: int = 4):
+        super().__init__()
+        self.in_c, self.out_c = in_c, out_c
+        self.num_edge_types, self.num_node_types = num_edge_types, num_node_types
+        self.weight = nn.Parameter(torch.empty(num_edge_types * (in_c + num_node_types), out_c))
+        self.reset_parameters()
+
+    def reset_parameters(self) -> None:
+        """Xavier-uniform with fans of num_edge_types * channels (each slot holds one neighbour mean)."""
+        bound = math.sqrt(6.0 / (self.num_edge_types * (self.in_c + self.out_c)))
+        nn.init.uniform_(self.weight, -bound, bound)
+
+    def forward(self, x: torch.Tensor, edge_index: torch.Tensor, edge_type: torch.Tensor,
+                node_type: torch.Tensor) -> torch.Tensor:
+        h = with_node_type(x, node_type, self.num_node_types)
+        agg = typed_mean(h, edge_index, edge_type, self.num_edge_types)
+        return agg.reshape(x.shape[0], -1) @ self.weight
+
+    def extra_repr(self) -> str:
+        return (f"{self.in_c}, {self.out_c}, num_edge_types={self.num_edge_types}, "
+                f"num_node_types={self.num_node_types}")
+
+
+class GraphLinear(nn.Linear):
+    """The 1x1 graph conv: the same linear map on every node, x [N, in_c] -> [N, out_c]."""
