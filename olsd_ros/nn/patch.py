@@ -43,6 +43,11 @@ def extract_patches(grid: torch.Tensor, patch: Patch,
     return blocks[nonempty], coords, nonempty
 
 
+def patches_at(grid: torch.Tensor, coords: torch.Tensor, patch: Patch) -> torch.Tensor:
+    """The patches [P, px, py, pz] of grid [B, X, Y, Z] at patch coords int64 [P, 4] = (b, i, j, k)."""
+    return _blocks(grid, patch)[coords.unbind(1)]
+
+
 def scatter_patches(patches: torch.Tensor, coords: torch.Tensor, grid_shape: tuple[int, int, int, int],
                     fill: int = 0) -> torch.Tensor:
     """Inverse of `extract_patches`: patches [P, px, py, pz] at coords [P, 4] -> grid grid_shape, `fill` elsewhere."""

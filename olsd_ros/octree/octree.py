@@ -109,6 +109,17 @@ class Octree:
             raise ValueError(f"leaf flags: expected shape {tuple(self.key[-1].shape)}, got {tuple(flags.shape)}")
         return replace(self, split=self.split[:-1] + (flags.to(device=self.device, dtype=torch.bool),))
 
+    def truncated(self, depth: int) -> Octree:
+        """A copy with levels 0..depth; level `depth` keeps its split flags (now non-empty flags), loses children."""
+        if not 0 <= depth <= self.depth:
+            raise ValueError(f"truncation depth must be in 0..{self.depth}, got {depth}")
+        if depth == self.depth:
+            return self
+        end = depth + 1
+        return replace(self, key=self.key[:end], coord=self.coord[:end], batch=self.batch[:end],
+                       parent=self.parent[:end], child=self.child[:depth] + (torch.full_like(self.child[depth], -1),),
+                       split=self.split[:end])
+
     @classmethod
     def from_occupancy(cls, occupancy: torch.Tensor, depth: int = 6, full_depth: int = 3) -> Octree:
         """The octree of bool [B, X, Y, Z] (or [X, Y, Z]) occupancies, each side <= 2^depth (zero-padded to the cube).

@@ -1,0 +1,209 @@
+"""The patch / graph VAE (paper §Patch-Based VAE).
+
+Encoder: semantic grid [B, X, Y, Z] -> non-empty patches -> shared patch encoder -> features of the
+depth-6 nodes of the patch octree (learned vectors for empty patches and for coarser leaves) ->
+graph res-blocks on the depth-6 dual graph -> (optionally) downsample to depth 5 -> diagonal
+Gaussian latent per node of the `depth_stop` graph.
+Decoder: latent -> res-blocks; at every depth from depth_stop to 6 a shared split head predicts
+which nodes split (at depth 6: which patches are non-empty), only split nodes are expanded to the
+next depth, and the patch decoder turns the features of non-empty depth-6 nodes into voxel logits.
+Training decodes on the true structure; inference grows it from the split predictions or takes a
+given one (stage 1's coarse grid fixes the octree down to depth 5).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from olsd_ros.nn import (
+    GraphConv,
+    GraphGroupNorm,
+    GraphLinear,
+    GraphResBlock,
+    GraphUpsample,
+    PatchDecoder,
+    PatchEncoder,
+    extract_patches,
+    patches_at,
+    scatter_patches,
+)
+from olsd_ros.nn.resample import GraphDownsample
+from olsd_ros.octree.octree import Octree
+from olsd_ros.vae.graphs import OctreeGraphs, conv_args
+
+DEPTH = 6
+
+
+@dataclass(frozen=True)
+class VAEConfig:
+    num_classes: int
+    patch: tuple[int, int, int]
+    full_depth: int = 3
+    depth_stop: int = 5
+    channels: tuple[int, int] = (32, 64)  # at depth 6 and depth 5
+    latent_dim: int = 16
+    resblocks: int = 1
+    groups: int = 8
+    patch_embed: int = 16
+    patch_hidden: int = 32
+    cross_depth: bool = True
+
+    def channel(self, depth: int) -> int:
+        return self.channels[DEPTH - depth]
+
+
+@dataclass
+class Posterior:
+    """Diagonal Gaussian over the latent graph: mean, logvar [N, latent_dim]."""
+
+    mean: torch.Tensor
+    logvar: torch.Tensor
+
+    def sample(self) -> torch.Tensor:
+        return self.mean + torch.randn_like(self.mean) * torch.exp(0.5 * self.logvar)
+
+    def kl(self) -> torch.Tensor:
+        """KL to N(0, I), averaged over nodes and channels."""
+        return 0.5 * (self.mean.pow(2) + self.logvar.exp() - 1.0 - self.logvar).mean()
+
+
+@dataclass
+class Decoded:
+    """split_logits[d]: [N_d] for the nodes of octree level d; voxel_logits [P, C, px, py, pz] for the
+    patches of `patch_nodes` (rows of octree level 6); graphs: the structure decoded on."""
+
+    split_logits: dict[int, torch.Tensor]
+    voxel_logits: torch.Tensor
+    patch_nodes: torch.Tensor
+    graphs: OctreeGraphs
+
+
+def _blocks(cfg: VAEConfig, depth: int, n: int) -> nn.ModuleList:
+    c = cfg.channel(depth)
+    types = depth - cfg.full_depth + 1
+    return nn.ModuleList([GraphResBlock(c, c, types, cfg.groups) for _ in range(n)])
+
+
+def _split_head(c: int) -> nn.Sequential:
+    return nn.Sequential(nn.Linear(c, 32), nn.SiLU(), nn.Linear(32, 1))
+
+
+class GraphVAE(nn.Module):
+    """See the module doc. Shapes: grid [B, X, Y, Z] int learning ids with X/px, Y/py, Z/pz = 64, 64, 32."""
+
+    def __init__(self, cfg: VAEConfig) -> None:
+        super().__init__()
+        if cfg.depth_stop not in (5, 6):
+            raise ValueError(f"depth_stop must be 5 or 6, got {cfg.depth_stop}")
+        self.cfg = cfg
+        c6, types6 = cfg.channel(6), DEPTH - cfg.full_depth + 1
+        self.patch_encoder = PatchEncoder(cfg.num_classes, cfg.patch, c6, cfg.patch_embed, cfg.patch_hidden)
+        self.empty_patch = nn.Parameter(torch.zeros(c6))
+        self.leaf_embed = nn.Embedding(types6, c6)
+        self.conv_in = GraphConv(c6, c6, num_node_types=types6)
+        self.enc = nn.ModuleDict({"6": _blocks(cfg, 6, cfg.resblocks)})
+        stop = cfg.depth_stop
+        if stop == 5:
+            self.down = GraphDownsample(c6, cfg.channel(5))
+            self.enc["5"] = _blocks(cfg, 5, cfg.resblocks)
+            self.up = GraphUpsample(cfg.channel(5), c6)
+        c_stop = cfg.channel(stop)
+        self.enc_norm = GraphGroupNorm(c_stop, math.gcd(cfg.groups, c_stop))
+        self.to_moments = GraphLinear(c_stop, 2 * cfg.latent_dim)
+        self.from_latent = GraphLinear(cfg.latent_dim, c_stop)
+        self.mid = _blocks(cfg, stop, cfg.resblocks)
+        self.dec = nn.ModuleDict({str(d): _blocks(cfg, d, cfg.resblocks) for d in range(stop, DEPTH + 1)})
+        self.split_heads = nn.ModuleDict({str(d): _split_head(cfg.channel(d)) for d in range(stop, DEPTH + 1)})
+        self.patch_decoder = PatchDecoder(c6, cfg.num_classes, cfg.patch, cfg.patch_hidden)
+
+    # ---- structure ---------------------------------------------------------------------------
+    def patch_octree(self, grid: torch.Tensor) -> Octree:
+        """The octree of the grid's non-empty patches (depth 6 = the patch grid padded to 64^3)."""
+        _, _, nonempty = extract_patches(grid, self.cfg.patch)
+        return Octree.from_occupancy(nonempty, DEPTH, self.cfg.full_depth)
+
+    @staticmethod
+    def patch_coords(octree: Octree, nodes: torch.Tensor) -> torch.Tensor:
+        """(b, i, j, k) int64 [P, 4] patch coordinates of rows `nodes` of octree level 6."""
+        return torch.cat([octree.batch[DEPTH][nodes, None], octree.coord[DEPTH][nodes]], dim=1)
+
+    def graphs_for(self, octree: Octree) -> OctreeGraphs:
+        return OctreeGraphs.build(octree, range(self.cfg.depth_stop, DEPTH + 1), self.cfg.cross_depth)
+
+    # ---- encoder -----------------------------------------------------------------------------
+    def input_features(self, grid: torch.Tensor, graphs: OctreeGraphs) -> torch.Tensor:
+        """[N_6, C]: patch codes for non-empty depth-6 nodes, learned vectors for empty ones and for leaves."""
+        g, octree = graphs.graphs[DEPTH], graphs.octree
+        x = self.leaf_embed(g.node_type)
+        level = graphs.level_rows(DEPTH)
+        x[level] = self.empty_patch.to(x.dtype)
+        nodes = torch.nonzero(octree.split[DEPTH]).squeeze(1)
+        if nodes.numel():
+            x[level.start + nodes] = self.patch_encoder(patches_at(grid, self.patch_coords(octree, nodes),
+                                                                   self.cfg.patch))
+        return x
+
+    def encode(self, grid: torch.Tensor) -> tuple[Posterior, OctreeGraphs]:
+        """Posterior over the depth_stop graph's nodes, and the graphs of the grid's own structure."""
+        graphs = self.graphs_for(self.patch_octree(grid))
+        g6 = graphs.graphs[DEPTH]
+        h = self.conv_in(self.input_features(grid, graphs), *conv_args(g6)[:3])
+        for block in self.enc["6"]:
+            h = block(h, *conv_args(g6), grid.shape[0])
+        if self.cfg.depth_stop == 5:
+            g5 = graphs.graphs[5]
+            h = self.down(h, graphs.resample[DEPTH])
+            for block in self.enc["5"]:
+                h = block(h, *conv_args(g5), grid.shape[0])
+        g = graphs.graphs[self.cfg.depth_stop]
+        h = torch.nn.functional.silu(self.enc_norm(h, g.batch, grid.shape[0]))
+        mean, logvar = self.to_moments(h).chunk(2, dim=1)
+        return Posterior(mean, logvar.clamp(-20.0, 10.0)), graphs
+
+    # ---- decoder -----------------------------------------------------------------------------
+    def _head(self, depth: int, h: torch.Tensor, graphs: OctreeGraphs) -> torch.Tensor:
+        return self.split_heads[str(depth)](h[graphs.level_rows(depth)]).squeeze(1)
+
+    def decode(self, z: torch.Tensor, graphs: OctreeGraphs, known_depth: int = DEPTH) -> Decoded:
+        """Decode latents z [N_stop, latent_dim] on `graphs` (built to depth_stop at least).
+
+        The split flags of octree levels <= known_depth are taken from graphs.octree (training: the truth,
+        known_depth 6; inference: stage 1's octree, known_depth 5); deeper levels grow from the split heads.
+        """
+        b = graphs.octree.batch_size
+        stop = self.cfg.depth_stop
+        graphs = graphs.truncated(max(known_depth, stop))
+        h = self.from_latent(z)
+        for block in self.mid:
+            h = block(h, *conv_args(graphs.graphs[stop]), b)
+        logits: dict[int, torch.Tensor] = {}
+        split = graphs.octree.split[stop]
+        for d in range(stop, DEPTH + 1):
+            if d > stop:
+                if d not in graphs.graphs:
+                    graphs = graphs.deepen(split)
+                h = self.up(h, graphs.resample[d])
+            g = graphs.graphs[d]
+            for block in self.dec[str(d)]:
+                h = block(h, *conv_args(g), b)
+            logits[d] = self._head(d, h, graphs)
+            split = graphs.octree.split[d] if d <= known_depth else logits[d] > 0
+        patch_nodes = torch.nonzero(split).squeeze(1)
+        voxel_logits = self.patch_decoder(h[graphs.level_rows(DEPTH)][patch_nodes])
+        return Decoded(logits, voxel_logits, patch_nodes, graphs)
+
+    def forward(self, grid: torch.Tensor, sample: bool = True) -> tuple[Posterior, Decoded]:
+        posterior, graphs = self.encode(grid)
+        z = posterior.sample() if sample else posterior.mean
+        return posterior, self.decode(z, graphs, DEPTH)
+
+    # ---- grids -------------------------------------------------------------------------------
+    def to_grid(self, decoded: Decoded, grid_shape: tuple[int, int, int, int]) -> torch.Tensor:
+        """uint8 learning ids [B, X, Y, Z] from decoded patches (empty elsewhere)."""
+        coords = self.patch_coords(decoded.graphs.octree, decoded.patch_nodes)
+        return scatter_patches(decoded.voxel_logits.argmax(1).to(torch.uint8), coords, grid_shape)
+

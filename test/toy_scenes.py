@@ -1,0 +1,36 @@
+"""Small SemanticKITTI-layout ground-truth sequences for fast model tests (voxels/*.label only)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from olsd_ros.data import semantickitti as sk
+
+GRID = (256, 256, 32)
+
+
+def toy_grid(rng: np.random.Generator, extent: int = 64) -> np.ndarray:
+    """uint16 raw ids [256, 256, 32]: road and sidewalk ground in an `extent`-voxel square, cars and buildings."""
+    grid = np.zeros(GRID, dtype=np.uint16)
+    z0 = 9
+    grid[:extent, 100:100 + extent, z0] = 40
+    side = 100 + int(rng.integers(extent // 3, extent // 2))
+    grid[:extent, side:side + 6, z0] = 48
+    for _ in range(int(rng.integers(2, 5))):
+        x, y = int(rng.integers(0, extent - 20)), int(rng.integers(100, 100 + extent - 10))
+        grid[x:x + 20, y:y + 8, z0 + 1:z0 + 1 + int(rng.integers(4, 12))] = 50
+    for _ in range(int(rng.integers(1, 4))):
+        x, y = int(rng.integers(0, extent - 22)), int(rng.integers(100, 100 + extent - 10))
+        grid[x:x + 22, y:y + 9, z0 + 1:z0 + 8] = 10
+    return grid
+
+
+def write_toy_sequences(root: Path, sequences: dict[str, int], seed: int = 0) -> Path:
+    """Write `sequences` {name: frames} of toy ground truth under root/sequences; returns root."""
+    rng = np.random.default_rng(seed)
+    for name, frames in sequences.items():
+        for f in range(frames):
+            sk.write_voxel_labels(root / "sequences" / name / "voxels" / f"{5 * f:06d}.label", toy_grid(rng))
+    return root
