@@ -1,0 +1,28 @@
+"""`olsd synth --preset {kitti,indoor} --seed S --sequences N --frames F --out DIR`: synthetic SemanticKITTI data."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("synth", help="synthesize SemanticKITTI-format sequences (streets or rooms)")
+    p.add_argument("--preset", default="kitti", help="scene preset: kitti (streets, HDL-64E-like) or indoor (rooms)")
+    p.add_argument("--seed", type=int, default=0, help="seed; the same seed gives bit-identical files")
+    p.add_argument("--sequences", type=int, default=1, help="number of sequences, written as 00, 01, ...")
+    p.add_argument("--frames", type=int, default=50, help="frames per sequence (10 Hz)")
+    p.add_argument("--gt-every", type=int, default=5, help="write ground-truth voxels every n-th frame")
+    p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
+    p.add_argument("--overwrite", action="store_true", help="replace sequences that already exist")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from olsd_ros.synth.writer import SynthOptions, synthesize
+
+    opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every)
+    folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress)
+    for folder in folders:
+        print(folder)
+    return 0

@@ -1,0 +1,111 @@
+"""Ground truth of one frame: the scene's surfaces voxelized in that frame's SSC volume.
+
+A voxel is a surface voxel when its 8 corners are neither all inside nor all outside the union
+of the solids (the ground counts as solid below its surface). Its label is that of the inside
+corner with the highest paint rank (small things beat large ones). Solids thinner than a voxel are
+widened to 0.72 voxel (half extent) and mark every voxel one of whose corners they reach, so
+that poles, fences and sign plates are never lost between corners.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from olsd_ros.grid.voxelize import linear_index, voxel_indices
+from olsd_ros.spec import SceneSpec
+from olsd_ros.synth.primitives import BOX, Primitives, inside, to_local
+from olsd_ros.synth.scene import Scene
+
+GROUND_EPS = 1e-3  # m; a corner exactly on the ground surface counts as below it
+
+# paint ranks, low to high: later entries win where solids touch
+KITTI_RANKS = (
+    72, 49, 48, 44, 40, 60,  # ground
+    50, 51, 70, 71,  # structures, vegetation
+    18, 20, 10, 258, 259, 252, 11, 30, 254, 31, 253, 80, 81,  # things
+)
+INDOOR_RANKS = (1, 3, 2, 5, 4, 9, 8, 10, 11, 6, 7, 12)  # floor, ceiling, wall, window, door, furniture
+
+
+def rank_tables(indoor: bool) -> tuple[np.ndarray, np.ndarray]:
+    """raw id -> rank (uint8 [65536]) and rank -> raw id (uint16 [256]) for one taxonomy."""
+    to_rank = np.zeros(65536, dtype=np.uint8)
+    to_raw = np.zeros(256, dtype=np.uint16)
+    for r, raw in enumerate(INDOOR_RANKS if indoor else KITTI_RANKS, start=1):
+        to_rank[raw] = r
+        to_raw[r] = raw
+    return to_rank, to_raw
+
+
+def _thin(solids: Primitives, voxel: float) -> np.ndarray:
+    """bool [P]: solids less than two voxels thick somewhere."""
+    return np.where(solids.kind == BOX, solids.size.min(axis=1), solids.size[:, :2].min(axis=1)) < voxel
+
+
+def corner_ranks(scene: Scene, solids: Primitives, pose: np.ndarray, spec: SceneSpec, to_rank: np.ndarray,
+                 thin: bool) -> np.ndarray:
+    """uint8 [X+1, Y+1, Z+1]: paint rank at each voxel corner (0 = free) of the ground and the thick
+    solids (thin=False), or of the thin solids only, widened to 0.72 voxel (thin=True)."""
+    shape = tuple(g + 1 for g in spec.grid)
+    axes = [spec.lower[a] + np.arange(shape[a]) * spec.voxel_size for a in range(3)]
+    rot, origin = pose[:3, :3], pose[:3, 3]
+    ranks = np.zeros(shape, dtype=np.uint8)
+    if not thin:
+        world = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3) @ rot.T + origin
+        below = world[:, 2] < scene.ground.height_at(world[:, :2]) + GROUND_EPS
+        ranks = np.where(below, to_rank[scene.ground.label_at(world[:, :2])], 0).astype(np.uint8).reshape(shape)
+        del world, below
+    min_half = 0.72 * spec.voxel_size if thin else 0.0
+    lo_w, hi_w = solids.world_aabb()
+    chosen = _thin(solids, spec.voxel_size) == thin
+    for p in np.nonzero(chosen)[0][np.argsort(to_rank[solids.label[chosen]], kind="stable")]:
+        box_w = np.stack(np.meshgrid(*zip(lo_w[p] - min_half, hi_w[p] + min_half, strict=True), indexing="ij"),
+                         -1).reshape(-1, 3)
+        box_s = (box_w - origin) @ rot
+        lo = np.floor((box_s.min(0) - spec.lower) / spec.voxel_size).astype(int)
+        hi = np.ceil((box_s.max(0) - spec.lower) / spec.voxel_size).astype(int) + 1
+        lo, hi = np.maximum(lo, 0), np.minimum(hi, shape)
+        if (hi <= lo).any():
+            continue
+        sub = np.stack(np.meshgrid(*(axes[a][lo[a]:hi[a]] for a in range(3)), indexing="ij"), -1)
+        local = to_local(sub.reshape(-1, 3) @ rot.T + origin, solids.center[p], float(solids.yaw[p]))
+        size = solids.size[p]
+        size = np.maximum(size, min_half) if solids.kind[p] == BOX else np.r_[np.maximum(size[:2], min_half), size[2]]
+        hit = inside(int(solids.kind[p]), size, local).reshape(sub.shape[:3])
+        ranks[lo[0]:hi[0], lo[1]:hi[1], lo[2]:hi[2]][hit] = to_rank[solids.label[p]]
+    return ranks
+
+
+def _corners(ranks: np.ndarray) -> list[np.ndarray]:
+    x, y, z = (n - 1 for n in ranks.shape)
+    return [ranks[i:x + i, j:y + j, k:z + k] for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+
+
+def surface_labels(ranks: np.ndarray, thin_ranks: np.ndarray) -> np.ndarray:
+    """uint8 [X, Y, Z] ranks: the max corner rank of each voxel whose corners are mixed, raised to
+    the max rank of the thin solids that reach any of its corners."""
+    corners = _corners(ranks)
+    surface = np.where(np.minimum.reduce(corners) == 0, np.maximum.reduce(corners), 0)
+    return np.maximum(surface, np.maximum.reduce(_corners(thin_ranks))).astype(np.uint8)
+
+
+def frame_truth(scene: Scene, t: float, spec: SceneSpec, points: np.ndarray, labels: np.ndarray,
+                indoor: bool = False) -> tuple[np.ndarray, float]:
+    """Ground truth of the frame at time t: uint16 [X, Y, Z] raw ids (0 = empty), and the share of
+    the voxels hit by the frame's scan (points [N, >=3] in the sensor frame, raw labels [N]) that the
+    surfaces alone already hold. Hit voxels are then added, labelled by the majority of their points."""
+    to_rank, to_raw = rank_tables(indoor)
+    solids, pose = scene.solids(t), scene.sensor_pose(t)
+    surf = surface_labels(corner_ranks(scene, solids, pose, spec, to_rank, False),
+                          corner_ranks(scene, solids, pose, spec, to_rank, True)).reshape(-1)
+    idx, keep = voxel_indices(points, spec)
+    lin = linear_index(idx, spec.grid)
+    covered = float((surf[np.unique(lin)] > 0).mean()) if len(lin) else 1.0
+    rank = to_rank[np.asarray(labels)[keep] & 0xFFFF].astype(np.int64)
+    keys, counts = np.unique(lin * 256 + rank, return_counts=True)
+    vox, rk = keys // 256, keys % 256
+    order = np.lexsort((-rk, -counts, vox))  # per voxel: most points first, then the higher rank
+    vox, rk = vox[order], rk[order]
+    first = np.r_[True, vox[1:] != vox[:-1]] if len(vox) else np.zeros(0, bool)
+    surf[vox[first]] = rk[first]
+    return to_raw[surf].reshape(spec.grid), covered

@@ -1,0 +1,146 @@
+"""Synthetic SemanticKITTI data: layout, determinism, label ids, ground truth vs scans, errors."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from olsd_ros.cli.main import main
+from olsd_ros.data import semantickitti as sk
+from olsd_ros.data.sequence import SequenceReader
+from olsd_ros.grid.voxelize import occupancy
+from olsd_ros.spec import INDOOR_SPEC, KITTI
+from olsd_ros.synth import writer
+from olsd_ros.synth.lidar import cast, hdl64e, indoor_lidar
+from olsd_ros.synth.street import street_scene
+from olsd_ros.synth.writer import SynthError, SynthOptions, synthesize, synthesize_sequence
+from olsd_ros.taxonomy import INDOOR, SEMANTIC_KITTI
+
+SMALL = hdl64e(columns=360)  # HDL-64E beams, coarse azimuth: fast tests
+
+
+@pytest.fixture(scope="module")
+def kitti_seq(tmp_path_factory) -> tuple[Path, dict]:
+    out = tmp_path_factory.mktemp("synth")
+    return synthesize_sequence(out, seed=3, opts=SynthOptions("kitti", frames=6, lidar=SMALL), progress=False)
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_layout_reads_back(kitti_seq):
+    folder, stats = kitti_seq
+    reader = SequenceReader(folder, KITTI.grid)
+    assert len(reader) == 6 and reader.voxel_frame_ids() == [0, 5]
+    assert np.allclose(np.diff(reader.times), 0.1, atol=2e-3)
+    assert np.allclose(reader.poses[0], np.eye(4), atol=1e-9)
+    for frame in reader:
+        assert frame.labels is not None and len(frame.labels) == len(frame.scan) == stats["points"][frame.index]
+        assert set(frame.voxels) == ({"bin", "label", "invalid", "occluded"} if frame.index % 5 == 0 else set())
+        rot = frame.pose[:3, :3]
+        assert np.allclose(rot @ rot.T, np.eye(3), atol=1e-6)
+    # the car drives forward along its own x axis, on flat ground, at most ~1.2 m per frame
+    step = np.linalg.inv(reader.poses[:-1]) @ reader.poses[1:]
+    assert (step[:, 0, 3] > -1e-3).all() and (step[:, 0, 3] < 1.3).all()
+    assert np.abs(step[:, 1, 3]).max() < 0.1 and np.abs(reader.poses[:, 2, 3]).max() < 0.1
+    tr = sk.read_calib(folder / "calib.txt")["Tr"]
+    assert np.allclose(tr[:3, :3] @ tr[:3, :3].T, np.eye(3), atol=1e-9) and np.linalg.det(tr[:3, :3]) > 0
+    assert not [p for p in folder.parent.iterdir() if p.name.startswith(".")]  # no partial folder left
+
+
+def test_labels_are_semantickitti_raw_ids(kitti_seq):
+    folder, _ = kitti_seq
+    reader = SequenceReader(folder, KITTI.grid)
+    seen = set()
+    for frame in reader:
+        SEMANTIC_KITTI.to_learning(frame.labels, f"frame {frame.index}")
+        seen |= set(np.unique(frame.labels & 0xFFFF).tolist())
+        if frame.voxels:
+            SEMANTIC_KITTI.to_learning(frame.voxels["label"], "voxel labels")
+    assert {40, 50, 70} <= seen or {40, 70, 72} <= seen  # road and vegetation, buildings or terrain
+    assert (np.unique(reader.frame(0).labels >> 16) > 0).any()  # things carry instance ids
+
+
+def test_hit_voxels_are_occupied_in_ground_truth(kitti_seq):
+    folder, stats = kitti_seq
+    reader = SequenceReader(folder, KITTI.grid)
+    for f in reader.voxel_frame_ids():
+        frame = reader.frame(f)
+        hit = occupancy(frame.scan, KITTI)
+        assert np.array_equal(hit, frame.voxels["bin"])
+        assert (frame.voxels["label"][hit] > 0).mean() >= 0.99
+        # observed voxels are never invalid; the frame's own misses include all invalid ones
+        assert not (frame.voxels["invalid"] & ~frame.voxels["occluded"]).any()
+        assert not (hit & frame.voxels["occluded"]).any()
+    assert min(stats["covered"]) > 0.85  # the analytic surfaces alone already hold most hits
+
+
+def test_deterministic_for_a_seed_and_varied_across_seeds(tmp_path):
+    opts = SynthOptions("kitti", frames=2, gt_every=2, lidar=hdl64e(columns=180))
+    a = _files(synthesize_sequence(tmp_path / "a", 11, opts=opts, progress=False)[0])
+    b = _files(synthesize_sequence(tmp_path / "b", 11, opts=opts, progress=False)[0])
+    assert a.keys() == b.keys() and all(a[k] == b[k] for k in a)
+    c = _files(synthesize_sequence(tmp_path / "c", 12, opts=opts, progress=False)[0])
+    assert c["velodyne/000000.bin"] != a["velodyne/000000.bin"]
+    assert c["voxels/000000.label"] != a["voxels/000000.label"]
+
+
+def test_streets_vary_and_cars_move():
+    times = np.arange(6) / 10.0
+    counts = []
+    for seed in range(3):
+        scene = street_scene(np.random.default_rng(seed), times)
+        counts.append(np.bincount(scene.static.label, minlength=300)[[10, 50, 70, 80]])
+        moved = [np.linalg.norm(m.placed(0.5).center[0] - m.placed(0.0).center[0]) for m in scene.movers]
+        assert scene.movers and max(moved) > 1.0
+    assert len({tuple(c) for c in counts}) == 3
+
+
+def test_full_hdl64e_scan_is_realistic():
+    rng = np.random.default_rng(5)
+    scan = cast(street_scene(rng, np.zeros(1)), 0.0, hdl64e(), rng)
+    assert 100_000 <= len(scan.points) <= 135_000  # real HDL-64E scans in KITTI: ~120k
+    r = np.linalg.norm(scan.points[:, :3], axis=1)
+    assert r.min() >= 2.0 and r.max() <= 80.0
+    inten = scan.points[:, 3]
+    assert inten.min() >= 0.0 and inten.max() < 1.0 and 0.15 < np.median(inten) < 0.45
+    z = scan.points[:, 2]
+    assert abs(np.median(z[scan.label == 40]) + 1.73) < 0.1  # road 1.73 m below the sensor
+
+
+def test_indoor_preset(tmp_path):
+    opts = SynthOptions("indoor", frames=2, gt_every=1, lidar=indoor_lidar(columns=512))
+    folder, _ = synthesize_sequence(tmp_path, 4, opts=opts, progress=False)
+    reader = SequenceReader(folder, INDOOR_SPEC.grid)
+    assert reader.voxel_frame_ids() == [0, 1]
+    frame = reader.frame(1)
+    INDOOR.to_learning(frame.labels, "indoor labels")
+    gt = INDOOR.to_learning(frame.voxels["label"], "indoor voxels")
+    assert {1, 2} <= set(np.unique(gt).tolist())  # floor and walls
+    hit = occupancy(frame.scan, INDOOR_SPEC)
+    assert (gt[hit] > 0).mean() >= 0.99
+    assert {2} <= set(np.unique(frame.labels).tolist())
+
+
+@pytest.mark.parametrize("argv", [["--preset", "outdoor"], ["--frames", "0"], ["--sequences", "0"],
+                                  ["--seed", "-1"], ["--gt-every", "0"]])
+def test_bad_arguments_are_reported(tmp_path, argv, capsys):
+    assert main(["synth", "--out", str(tmp_path), "--no-progress", *argv]) == 2
+    assert "error" in capsys.readouterr().err
+    assert not (tmp_path / "sequences").exists() or not any((tmp_path / "sequences").iterdir())
+
+
+def test_existing_sequence_is_kept_and_failures_leave_nothing(tmp_path, monkeypatch):
+    opts = SynthOptions("kitti", frames=1, lidar=hdl64e(columns=90))
+    (tmp_path / "sequences" / "00").mkdir(parents=True)
+    with pytest.raises(SynthError, match="exists"):
+        synthesize(tmp_path, 0, 1, opts, progress=False)
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(writer, "frame_truth", boom)
+    with pytest.raises(RuntimeError):
+        synthesize_sequence(tmp_path / "fresh", 0, opts=opts, progress=False)
+    assert list((tmp_path / "fresh" / "sequences").iterdir()) == []
