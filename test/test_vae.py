@@ -16,7 +16,9 @@ from olsd_ros.train.checkpoint import CheckpointError
 from olsd_ros.vae.model import GraphVAE, VAEConfig
 from olsd_ros.vae.pretrained import load_vae
 
-TINY = {"channels": [8, 16], "latent_dim": 4, "resblocks": 1, "groups": 4, "patch_embed": 8, "patch_hidden": 8}
+CONFIGS = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs"
+TINY_CFG = yaml.safe_load((CONFIGS / "vae_tiny.yaml").read_text())
+TINY = {k: v for k, v in TINY_CFG["model"].items() if k != "depth_stop"}
 
 
 def grid_batch(seed: int, n: int = 1) -> torch.Tensor:
@@ -51,11 +53,9 @@ def test_shapes_and_structure(depth_stop):
 
 
 def write_config(tmp_path: Path, data: Path, steps: int, depth_stop: int = 5) -> Path:
-    cfg = {"stage": "vae", "spec": "kitti", "seed": 0, "device": "cpu", "out": str(tmp_path / "run"),
-           "data": {"root": str(data), "train_sequences": ["00"], "val_sequences": ["01"]},
-           "model": {**TINY, "depth_stop": depth_stop},
-           "train": {"steps": steps, "batch_size": 2, "lr": 0.01, "warmup_steps": 2, "num_workers": 0, "ema_decay": 0.8,
-                     "eval_every": steps, "ckpt_every": steps, "log_every": 5, "eval_batches": 1}}
+    cfg = {**TINY_CFG, "out": str(tmp_path / "run"), "data": {**TINY_CFG["data"], "root": str(data)},
+           "model": {**TINY_CFG["model"], "depth_stop": depth_stop},
+           "train": {**TINY_CFG["train"], "steps": steps, "eval_every": steps, "ckpt_every": steps}}
     path = tmp_path / "vae.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path

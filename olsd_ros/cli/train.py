@@ -6,7 +6,7 @@ import argparse
 import importlib
 
 # stage -> "module:Task class"; each task builds its model and datasets from a TrainConfig
-TASKS = {"vae": "olsd_ros.vae.task:VAETask"}
+TASKS = {"vae": "olsd_ros.vae.task:VAETask", "structure": "olsd_ros.structure.task:StructureTask"}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

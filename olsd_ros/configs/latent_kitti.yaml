@@ -1,0 +1,42 @@
+# Latent semantic diffusion (stage 2), kitti preset: `olsd train latent --config olsd_ros/configs/latent_kitti.yaml`
+# The first run encodes every ground-truth frame once with the VAE into data.cache (resumable); later runs reuse it.
+stage: latent
+spec: kitti
+seed: 0
+device: auto
+out: runs/latent_kitti
+data:
+  vae: runs/vae_kitti/model          # the trained VAE (its checksum is recorded; a cache of another VAE is refused)
+  root: data/synth_kitti_train       # sequences/NN/voxels/*.label
+  cache: runs/latent_cache_kitti_train
+  val_root: data/synth_kitti_val
+  val_cache: runs/latent_cache_kitti_val
+  train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11"]
+  val_sequences: ["00", "01", "02"]
+model:
+  channels: [64, 128]                # graph depths 5 and 4
+  blocks_per_level: 1
+  groups: 8
+  dropout: 0.0
+  cross_depth: true
+  num_train_timesteps: 1000
+  beta_schedule: linear
+  beta_start: 0.0001
+  beta_end: 0.02
+  prediction_type: epsilon
+  spacing: trailing
+  clip: null
+  eval: {timesteps: [50, 250, 500, 750], samples: 1, steps: 10}
+train:
+  steps: 20000
+  batch_size: 4
+  lr: 0.0002
+  weight_decay: 0.01
+  warmup_steps: 500
+  grad_clip: 1.0
+  ema_decay: 0.999
+  num_workers: 2
+  eval_every: 1000
+  ckpt_every: 1000
+  log_every: 50
+  eval_batches: 8

@@ -1,0 +1,63 @@
+"""Everything needed to rebuild a structure-diffusion model: U-Net sizes, noise schedule, sampling defaults."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
+from olsd_ros.structure.unet import StructureUNet
+from olsd_ros.train.config import ConfigError
+
+
+@dataclass(frozen=True)
+class StructureConfig:
+    """`channels` per U-Net level; schedule of `num_train_timesteps`; `spacing`/`clip` are sampling defaults
+    (clip clamps the predicted x0 to [-clip, clip]; the split grid lives in {-1, +1})."""
+
+    channels: tuple[int, ...] = (32, 64, 128)
+    blocks_per_level: int = 1
+    groups: int = 8
+    dropout: float = 0.0
+    coarse: tuple[int, int, int] = (32, 32, 16)
+    num_train_timesteps: int = 1000
+    beta_schedule: str = "linear"
+    beta_start: float = 1e-4
+    beta_end: float = 0.02
+    prediction_type: str = "epsilon"
+    spacing: str = "trailing"
+    clip: float | None = 1.0
+
+    def __post_init__(self) -> None:
+        if self.beta_schedule not in BETA_SCHEDULES:
+            raise ConfigError(f"structure model: beta_schedule {self.beta_schedule!r} not in {BETA_SCHEDULES}")
+        if self.prediction_type not in PREDICTION_TYPES:
+            raise ConfigError(f"structure model: prediction_type {self.prediction_type!r} not in {PREDICTION_TYPES}")
+        factor = 2 ** (len(self.channels) - 1)
+        if not self.channels or any(c % factor for c in self.coarse):
+            raise ConfigError(f"structure model: {len(self.channels)} levels need the coarse grid {self.coarse} "
+                              f"divisible by {factor}")
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> StructureConfig:
+        """From a YAML mapping (lists for tuples); ConfigError on unknown keys."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ConfigError(f"structure model: unknown key(s) {unknown}; known: {sorted(known)}")
+        values = dict(values)
+        for key in ("channels", "coarse"):
+            if key in values:
+                values[key] = tuple(int(v) for v in values[key])
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["channels"], d["coarse"] = list(self.channels), list(self.coarse)
+        return d
+
+    def build_unet(self) -> StructureUNet:
+        return StructureUNet(self.channels, self.blocks_per_level, 1, self.groups, self.dropout)
+
+    def build_schedule(self) -> NoiseSchedule:
+        return NoiseSchedule(self.num_train_timesteps, self.beta_schedule, self.beta_start, self.beta_end)

@@ -1,0 +1,115 @@
+"""The structure-diffusion training task for the shared Trainer (`olsd train structure --config ...`).
+
+Data: ground-truth semantic grids -> split grid (coarse cell occupied iff any voxel holds a label other than
+empty 0 / ignore 255) in {-1, +1}. Loss: MSE to the `prediction_type` target at a uniform random timestep.
+Config `model`: StructureConfig keys, plus `eval: {timesteps, samples, steps}`; `data`: root, train_sequences,
+val_sequences, optional augment.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+from torch.utils.data import Dataset
+
+from olsd_ros.data.ssc_dataset import SemanticGridDataset
+from olsd_ros.diffusion import randn, sample
+from olsd_ros.spec import SceneSpec, get_spec
+from olsd_ros.structure.config import StructureConfig
+from olsd_ros.structure.model import as_model_fn
+from olsd_ros.taxonomy import IGNORE
+from olsd_ros.train.config import ConfigError, TrainConfig
+
+EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 4, "steps": 10}
+DATA_KEYS = ("root", "train_sequences", "val_sequences", "augment")
+
+
+def split_signal(labels: torch.Tensor, spec: SceneSpec) -> torch.Tensor:
+    """uint8 learning ids [..., X, Y, Z] -> bool [..., cx, cy, cz]: coarse cells holding any labelled voxel."""
+    occ = (labels != 0) & (labels != IGNORE)
+    (cx, cy, cz), (fx, fy, fz) = spec.coarse, spec.coarse_factor
+    return occ.reshape(*occ.shape[:-3], cx, fx, cy, fy, cz, fz).any(dim=(-5, -3, -1))
+
+
+def sequence_names(values: Any, key: str) -> list[str]:
+    """YAML sequence ids as folder names (a bare 0 or 00 in YAML is the int 0 -> '00')."""
+    if not isinstance(values, list) or not values:
+        raise ConfigError(f"structure data: {key} must be a non-empty list of sequence names")
+    return [f"{v:02d}" if isinstance(v, int) else str(v) for v in values]
+
+
+def checked(values: dict[str, Any], known: Any, where: str) -> dict[str, Any]:
+    unknown = sorted(set(values) - set(known))
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
+    return values
+
+
+class StructureTask:
+    """Trainer task of stage `structure` (see olsd_ros.train.trainer.Task)."""
+
+    def __init__(self, cfg: TrainConfig) -> None:
+        self.cfg, self.spec = cfg, get_spec(cfg.spec)
+        model = dict(cfg.model)
+        self.eval_cfg = {**EVAL_DEFAULTS, **checked(model.pop("eval", {}) or {}, EVAL_DEFAULTS, "structure eval")}
+        self.config = StructureConfig.from_dict({"coarse": list(self.spec.coarse), **model})
+        if self.config.coarse != self.spec.coarse:
+            raise ConfigError(f"structure model: coarse {self.config.coarse} differs from the {self.spec.name} "
+                              f"spec's {self.spec.coarse}")
+        self.data = checked(dict(cfg.data), DATA_KEYS, "structure data")
+        if "root" not in self.data:
+            raise ConfigError("structure data: missing 'root' (a folder holding sequences/NN/voxels/*.label)")
+        self.schedule = self.config.build_schedule()
+
+    def build_model(self) -> nn.Module:
+        return self.config.build_unet()
+
+    def datasets(self) -> tuple[Dataset, Dataset]:
+        root, seed = self.data["root"], self.cfg.seed
+        train = SemanticGridDataset(root, sequence_names(self.data.get("train_sequences"), "train_sequences"),
+                                    self.spec, augment=bool(self.data.get("augment", True)), seed=seed)
+        val = SemanticGridDataset(root, sequence_names(self.data.get("val_sequences"), "val_sequences"), self.spec,
+                                  augment=False, seed=seed)
+        return train, val
+
+    def collate(self, items: list[torch.Tensor]) -> torch.Tensor:
+        """Label grids [X, Y, Z] -> split grids float32 [B, 1, cx, cy, cz] in {-1, +1}."""
+        return torch.where(split_signal(torch.stack(items), self.spec), 1.0, -1.0)[:, None]
+
+    def loss(self, model: nn.Module, batch: torch.Tensor,
+             device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
+        x0 = batch.to(device)
+        t = torch.randint(0, self.schedule.num_train_timesteps, (x0.shape[0],), device=device)
+        noise = torch.randn_like(x0)
+        out = model(self.schedule.q_sample(x0, t, noise), t)
+        loss = F.mse_loss(out, self.schedule.target(x0, noise, t, self.config.prediction_type))
+        return loss, {"mse": loss.item()}
+
+    def evaluate(self, model: nn.Module, batches: Iterator[torch.Tensor], device: torch.device) -> dict[str, float]:
+        """Denoising MSE at fixed timesteps (seeded noise), and the occupancy rate of a few unconditional
+        DDIM samples against the validation data's."""
+        g = torch.Generator(device=device).manual_seed(self.cfg.seed)
+        timesteps, pt = [int(t) for t in self.eval_cfg["timesteps"]], self.config.prediction_type
+        mse, occupancy, n = dict.fromkeys(timesteps, 0.0), 0.0, 0
+        for batch in batches:
+            x0 = batch.to(device)
+            for t in timesteps:
+                noise = randn(x0.shape, g, device)
+                tt = torch.full((x0.shape[0],), t, device=device)
+                out = model(self.schedule.q_sample(x0, tt, noise), tt)
+                mse[t] += float(F.mse_loss(out, self.schedule.target(x0, noise, tt, pt)))
+            occupancy += float((x0 > 0).float().mean())
+            n += 1
+        c = self.config
+        samples = sample(as_model_fn(model), (int(self.eval_cfg["samples"]), 1, *c.coarse), self.schedule,
+                         int(self.eval_cfg["steps"]), pt, "ddim", 0.0, c.spacing, c.clip, g, device)
+        occ_sample, occ_val = float((samples > 0).float().mean()), occupancy / max(n, 1)
+        return {**{f"mse_t{t}": v / max(n, 1) for t, v in mse.items()}, "occupancy_val": occ_val,
+                "occupancy_sample": occ_sample, "occupancy_gap": abs(occ_sample - occ_val)}
+
+    def model_config(self) -> dict[str, Any]:
+        return self.config.to_dict()

@@ -1,0 +1,116 @@
+"""A small 3D U-Net over the coarse split grid [B, 1, 32, 32, 16] with a timestep embedding (FiLM).
+
+Levels: `channels[i]` at resolution grid / 2^i (stride-2 conv down, nearest-upsample + conv up), skip
+concatenation per level, two residual blocks in the middle. (32, 64, 128) works at 32x32x16, 16x16x8 and 8x8x4.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from olsd_ros.nn.embedding import timestep_embedding
+
+
+def group_norm(channels: int, groups: int) -> nn.GroupNorm:
+    """GroupNorm with the largest group count <= `groups` that divides `channels`."""
+    return nn.GroupNorm(math.gcd(groups, channels), channels)
+
+
+class ResBlock3d(nn.Module):
+    """GroupNorm-SiLU-Conv x2 with a FiLM (scale, shift) from the timestep embedding; 1x1 conv skip if needed."""
+
+    def __init__(self, in_channels: int, out_channels: int, emb_dim: int, groups: int = 8,
+                 dropout: float = 0.0) -> None:
+        super().__init__()
+        self.norm1, self.conv1 = group_norm(in_channels, groups), nn.Conv3d(in_channels, out_channels, 3, padding=1)
+        self.film = nn.Linear(emb_dim, 2 * out_channels)
+        self.norm2, self.conv2 = group_norm(out_channels, groups), nn.Conv3d(out_channels, out_channels, 3, padding=1)
+        self.dropout = nn.Dropout(dropout)
+        self.skip = nn.Conv3d(in_channels, out_channels, 1) if in_channels != out_channels else nn.Identity()
+        nn.init.zeros_(self.conv2.weight)
+        nn.init.zeros_(self.conv2.bias)
+
+    def forward(self, x: torch.Tensor, emb: torch.Tensor) -> torch.Tensor:
+        """x [B, Cin, X, Y, Z], emb [B, E] -> [B, Cout, X, Y, Z]."""
+        h = self.conv1(F.silu(self.norm1(x)))
+        scale, shift = self.film(F.silu(emb))[:, :, None, None, None].chunk(2, dim=1)
+        h = self.norm2(h) * (1 + scale) + shift
+        return self.skip(x) + self.conv2(self.dropout(F.silu(h)))
+
+
+class Upsample3d(nn.Module):
+    """Nearest x2 upsampling then a 3x3x3 conv."""
+
+    def __init__(self, channels: int) -> None:
+        super().__init__()
+        self.conv = nn.Conv3d(channels, channels, 3, padding=1)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.conv(F.interpolate(x, scale_factor=2.0, mode="nearest"))
+
+
+class StructureUNet(nn.Module):
+    """Denoiser of the split grid: forward(x_t [B, C, X, Y, Z], t [B]) -> [B, C, X, Y, Z] (eps, x0 or v).
+
+    X, Y, Z must be divisible by 2^(len(channels) - 1).
+    """
+
+    def __init__(self, channels: Sequence[int] = (32, 64, 128), blocks_per_level: int = 1, in_channels: int = 1,
+                 groups: int = 8, dropout: float = 0.0) -> None:
+        super().__init__()
+        channels = list(channels)
+        self.channels, emb_dim = channels, 4 * channels[0]
+        self.time_mlp = nn.Sequential(nn.Linear(channels[0], emb_dim), nn.SiLU(), nn.Linear(emb_dim, emb_dim))
+        self.conv_in = nn.Conv3d(in_channels, channels[0], 3, padding=1)
+        self.down_blocks, self.downs = nn.ModuleList(), nn.ModuleList()
+        prev = channels[0]
+        for i, ch in enumerate(channels):
+            self.down_blocks.append(nn.ModuleList(
+                ResBlock3d(prev if b == 0 else ch, ch, emb_dim, groups, dropout) for b in range(blocks_per_level)))
+            prev = ch
+            if i < len(channels) - 1:
+                self.downs.append(nn.Conv3d(ch, ch, 3, stride=2, padding=1))
+        self.mid = nn.ModuleList([ResBlock3d(prev, prev, emb_dim, groups, dropout) for _ in range(2)])
+        self.up_blocks, self.ups = nn.ModuleList(), nn.ModuleList()
+        for i in reversed(range(len(channels))):
+            ch = channels[i]
+            self.up_blocks.append(nn.ModuleList(
+                ResBlock3d(prev + ch if b == 0 else ch, ch, emb_dim, groups, dropout) for b in range(blocks_per_level)))
+            prev = ch
+            if i > 0:
+                self.ups.append(Upsample3d(ch))
+        self.norm_out = group_norm(channels[0], groups)
+        self.conv_out = nn.Conv3d(channels[0], in_channels, 3, padding=1)
+        nn.init.zeros_(self.conv_out.weight)
+        nn.init.zeros_(self.conv_out.bias)
+
+    def check_shape(self, x: torch.Tensor) -> None:
+        factor = 2 ** (len(self.channels) - 1)
+        if x.dim() != 5 or any(s % factor for s in x.shape[2:]):
+            raise ValueError(f"StructureUNet with {len(self.channels)} levels needs [B, C, X, Y, Z] with X, Y, Z "
+                             f"divisible by {factor}, got {tuple(x.shape)}")
+
+    def forward(self, x: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        self.check_shape(x)
+        emb = self.time_mlp(timestep_embedding(t, self.channels[0]).to(x.dtype))
+        h, skips = self.conv_in(x), []
+        for i, blocks in enumerate(self.down_blocks):
+            for block in blocks:
+                h = block(h, emb)
+            skips.append(h)
+            if i < len(self.downs):
+                h = self.downs[i](h)
+        for block in self.mid:
+            h = block(h, emb)
+        for j, blocks in enumerate(self.up_blocks):
+            h = torch.cat([h, skips.pop()], dim=1)
+            for block in blocks:
+                h = block(h, emb)
+            if j < len(self.ups):
+                h = self.ups[j](h)
+        return self.conv_out(F.silu(self.norm_out(h)))

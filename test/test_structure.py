@@ -1,0 +1,139 @@
+"""Structure diffusion: U-Net, scan masks, training through the shared Trainer, reload, generate, complete."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from olsd_ros.data.semantickitti import write_voxel_labels
+from olsd_ros.diffusion import RePaint
+from olsd_ros.grid.voxelize import coarse_occupancy
+from olsd_ros.spec import KITTI
+from olsd_ros.structure import StructureModel, StructureUNet, scan_condition
+from olsd_ros.structure.task import StructureTask, split_signal
+from olsd_ros.train.config import ConfigError, load_config
+from olsd_ros.train.trainer import Trainer
+
+TINY = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs" / "structure_tiny.yaml"
+ROAD, BUILDING = 40, 50  # raw SemanticKITTI ids
+
+
+def synthetic_frame(seed: int) -> np.ndarray:
+    """uint16 raw ids [256, 256, 32]: a road plane at z = 1 and a few random buildings."""
+    rng = np.random.default_rng(seed)
+    grid = np.zeros(KITTI.grid, dtype=np.uint16)
+    grid[:, :, 1] = ROAD
+    for _ in range(4):
+        x, y = rng.integers(0, 220, size=2)
+        w, d, h = rng.integers(8, 36, size=3)
+        grid[x:x + w, y:y + d, 2:2 + min(h, 28)] = BUILDING
+    return grid
+
+
+@pytest.fixture(scope="module")
+def dataset_root(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("structure_data")
+    for seq, frames in (("00", 3), ("01", 1)):
+        for i in range(frames):
+            path = root / "sequences" / seq / "voxels" / f"{i:06d}.label"
+            write_voxel_labels(path, synthetic_frame(10 * int(seq) + i))
+    return root
+
+
+def scan_points() -> np.ndarray:
+    """float32 [N, 3]: hits on the ground (z = -1.73 m) and on a wall at x = 30 m, |y| <= 5 m."""
+    rng = np.random.default_rng(0)
+    ground = np.c_[rng.uniform(2, 40, 3000), rng.uniform(-15, 15, 3000), np.full(3000, -1.73)]
+    wall = np.c_[np.full(1500, 30.05), rng.uniform(-5, 5, 1500), rng.uniform(-1.5, 2.0, 1500)]
+    return np.concatenate([ground, wall]).astype(np.float32)
+
+
+def coarse_cells(points: np.ndarray) -> set[tuple[int, int, int]]:
+    """Coarse cells holding the points, computed by hand."""
+    idx = np.floor((points - KITTI.lower) / KITTI.voxel_size).astype(int) // np.array(KITTI.coarse_factor)
+    return set(map(tuple, idx.tolist()))
+
+
+def test_unet_shape_and_timestep_dependence():
+    unet = StructureUNet((4, 8, 8), groups=4)
+    x = torch.randn(2, 1, 32, 32, 16, generator=torch.Generator().manual_seed(0))
+    assert torch.equal(unet(x, torch.tensor([3, 900])), torch.zeros_like(x))  # zero-initialised output
+    torch.nn.utils.vector_to_parameters(0.1 * torch.randn(sum(p.numel() for p in unet.parameters()),
+                                                          generator=torch.Generator().manual_seed(1)),
+                                        unet.parameters())
+    a, b = unet(x, torch.tensor([3, 3])), unet(x, torch.tensor([900, 900]))
+    assert a.shape == x.shape and not torch.allclose(a, b)
+    with pytest.raises(ValueError, match="divisible by 4"):
+        unet(torch.zeros(1, 1, 30, 32, 16), torch.tensor([1]))
+
+
+def test_occupied_mask_marks_exactly_the_hit_cells():
+    points = scan_points()
+    x_ref, mask = scan_condition(points, KITTI, "occupied")
+    assert x_ref.shape == mask.shape == (1, 1, 32, 32, 16)
+    known = {tuple(c) for c in torch.nonzero(mask[0, 0]).tolist()}
+    assert known == coarse_cells(points)
+    assert torch.equal(x_ref, torch.where(mask > 0, 1.0, -1.0))
+
+
+def test_tristate_mask_carves_free_cells_and_keeps_hits():
+    points = scan_points()
+    x_ref, mask = scan_condition(points, KITTI, "tristate")
+    hits = coarse_cells(points)
+    occupied = {tuple(c) for c in torch.nonzero((mask[0, 0] > 0) & (x_ref[0, 0] > 0)).tolist()}
+    free = {tuple(c) for c in torch.nonzero((mask[0, 0] > 0) & (x_ref[0, 0] < 0)).tolist()}
+    assert occupied == hits and not free & hits
+    wall = points[points[:, 0] > 30]
+    midways = coarse_cells(wall * 0.5) - hits  # halfway along the beams to the wall, no hit there
+    assert midways and midways <= free
+    behind_wall = coarse_cells(np.array([[45.0, 0.0, 1.0]], dtype=np.float32))
+    assert not behind_wall & (free | occupied)  # no beam reached it: unknown
+
+
+def test_split_signal_matches_coarse_occupancy(dataset_root):
+    cfg = load_config(TINY, {"data": {"root": str(dataset_root), "train_sequences": ["00"], "val_sequences": ["01"]}})
+    task = StructureTask(cfg)
+    train, _ = task.datasets()
+    labels = train[0].clone()
+    labels[:8, :8, :] = 255  # ignore voxels do not count as occupied
+    expected = coarse_occupancy(((labels != 0) & (labels != 255)).numpy(), KITTI)
+    assert np.array_equal(split_signal(labels, KITTI).numpy(), expected)
+    batch = task.collate([labels, train[1]])
+    assert batch.shape == (2, 1, 32, 32, 16) and set(batch.unique().tolist()) == {-1.0, 1.0}
+
+
+def test_config_errors(dataset_root):
+    with pytest.raises(ConfigError, match="chanels"):
+        StructureTask(load_config(TINY, {"model": {"chanels": [4, 8]}}))
+    with pytest.raises(ConfigError, match="divisible"):
+        StructureTask(load_config(TINY, {"model": {"channels": [4, 8, 8, 8, 8, 8]}}))
+
+
+def test_train_export_reload_generate_and_complete(dataset_root, tmp_path):
+    data = {"root": str(dataset_root), "train_sequences": [0], "val_sequences": ["01"]}
+    cfg = load_config(TINY, {"data": data, "out": str(tmp_path / "run")})
+    model_dir = Trainer(cfg, StructureTask(cfg), progress=False).fit()
+    records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    evals = [r for r in records if "val/occupancy_sample" in r]
+    assert [r["step"] for r in evals] == [3, 6] and all(np.isfinite(r["val/mse_t100"]) for r in evals)
+    assert 0 < evals[-1]["val/occupancy_val"] < 1
+
+    model = StructureModel.from_pretrained(model_dir, "cpu", "kitti")
+    assert model.config.channels == (4, 8) and model.config.beta_schedule == "cosine"
+    grids = model.generate(2, steps=3, generator=torch.Generator().manual_seed(0))
+    assert grids.shape == (2, 32, 32, 16) and grids.dtype == torch.bool
+    assert torch.equal(grids, model.generate(2, steps=3, generator=torch.Generator().manual_seed(0)))
+
+    points = scan_points()
+    x_ref, mask = scan_condition(points, KITTI, "occupied")
+    done = model.complete(x_ref, mask, steps=4, generator=torch.Generator().manual_seed(1), batch=2)
+    assert done.shape == (2, 32, 32, 16)
+    assert done[:, mask[0, 0] > 0].all()  # every observed-occupied cell is occupied: 100 %
+
+    x_ref, mask = scan_condition(points, KITTI, "tristate")
+    done = model.complete(x_ref, mask, steps=4, repaint=RePaint(2, 2), generator=torch.Generator().manual_seed(2))
+    known = mask[0, 0] > 0
+    assert torch.equal(done[0][known], x_ref[0, 0][known] > 0)  # hits stay occupied, carved cells stay free
+    assert (~done[0][known & (x_ref[0, 0] < 0)]).all()
