@@ -1,37 +1,333 @@
 """`ros2 run olsd_ros completion_node`: semantic scene completion of incoming LiDAR scans.
 
-A thin rclpy layer over the core library. At start-up it validates its parameters and loads the
-models of `model_dir` (default: the shipped models of `scene`), failing fast with a clear message.
+A thin rclpy layer over the core library, in the style of octomap_server / nvblox_ros:
+
+- subscribes `cloud_in` (sensor-data QoS); the callback only queues the scan (newest kept, drops counted)
+  and a worker thread runs the pipeline, so the executor never blocks;
+- publishes `~/completed_map` (PointCloud2 x, y, z, label, rgb), `~/semantic_markers` (MarkerArray, only
+  while subscribed, at most `marker_rate_hz`) and optionally `~/observed`, all latched; `/diagnostics` at 1 Hz;
+- `~/reset` (std_srvs/Empty) clears the outputs, the queue and the counters.
+
+Start-up validates every parameter and loads the models, failing fast (FATAL log, exit code 1). A bad cloud
+or a pipeline error is logged and counted, never fatal. See `params.py` for the parameters.
 """
 
 from __future__ import annotations
 
 import sys
+import threading
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.exceptions import InvalidParameterTypeException, ParameterException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Header
+from std_srvs.srv import Empty
+from visualization_msgs.msg import MarkerArray
 
 from olsd_ros.errors import OlsdError
 from olsd_ros.models_dir import check_model_dir, default_model_dir
-from olsd_ros.spec import get_spec
+from olsd_ros.node import messages
+from olsd_ros.node.params import PARAMS, Settings, descriptor, validate
+from olsd_ros.node.scan_input import Rejected, prepare
+from olsd_ros.node.stats import Snapshot, Stats
+from olsd_ros.node.worker import LatestQueue, Worker
+from olsd_ros.spec import SceneSpec, get_spec
+
+NODE_NAME = "completion_node"
+DIAGNOSTICS_PERIOD_S = 1.0
+SUMMARY_PERIOD_S = 10.0
+LOG_THROTTLE_S = 5.0
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class Completion(Protocol):
+    grid: np.ndarray
+    observed: np.ndarray
+    timings_ms: dict[str, float]
+
+
+class Pipeline(Protocol):
+    """What the node needs of `olsd_ros.pipeline.CompletionPipeline` (tests inject a double)."""
+
+    spec: SceneSpec
+
+    def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = 10,
+                 latent_steps: int = 10, mask_mode: str = "occupied", seed: int = 0) -> Completion: ...
+
+
+class PipelineFactory(Protocol):
+    def __call__(self, model_dir: Path, device: str) -> Pipeline: ...
+
+
+def resolve_device(device: str) -> str:
+    """`auto` -> cuda when available else cpu; OlsdError if cuda is asked for and there is none."""
+    import torch
+
+    if device == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    if device == "cuda" and not torch.cuda.is_available():
+        raise OlsdError("device is cuda but torch sees no CUDA device; use device:=cpu or device:=auto")
+    return device
+
+
+def load_pipeline(model_dir: Path, device: str) -> Pipeline:
+    """The real pipeline from `model_dir`; OlsdError naming what is missing or wrong."""
+    check_model_dir(model_dir)
+    try:
+        from olsd_ros.pipeline import CompletionPipeline
+    except ImportError as exc:
+        raise OlsdError(f"the completion pipeline (olsd_ros.pipeline) cannot be imported: {exc}") from None
+    return CompletionPipeline.from_pretrained(model_dir, device=device)
+
+
+@dataclass(frozen=True)
+class Job:
+    """A queued scan: the message, when it arrived (monotonic s) and the reset generation it belongs to."""
+
+    msg: PointCloud2
+    received_s: float
+    generation: int
+
+
+@dataclass(frozen=True)
+class Latest:
+    """The newest completed grid and its header, kept for the rate-limited markers."""
+
+    grid: np.ndarray
+    header: Header
+    generation: int
+
+
+class CompletionNode(Node):
+    """Subscribes clouds, completes them in a worker thread, publishes clouds, markers and diagnostics."""
+
+    def __init__(self, pipeline_factory: PipelineFactory = load_pipeline, **node_kwargs: Any) -> None:
+        super().__init__(NODE_NAME, **node_kwargs)
+        try:
+            self._setup(pipeline_factory)
+        except BaseException:
+            self.destroy_node()
+            raise
+
+    # ----------------------------------------------------------------------------------------- set-up
+    def _setup(self, pipeline_factory: PipelineFactory) -> None:
+        self.settings = self._declare_parameters()
+        self.spec = get_spec(self.settings.scene)
+        self.model_dir = Path(self.settings.model_dir or default_model_dir(self.spec.name))
+        self.device = resolve_device(self.settings.device)
+        self.pipeline = pipeline_factory(self.model_dir, self.device)
+        if self.pipeline.spec.name != self.spec.name:
+            raise OlsdError(f"the models in {self.model_dir} are for scene {self.pipeline.spec.name!r}, "
+                            f"but scene is {self.spec.name!r}")
+        self.stats = Stats()
+        self.queue: LatestQueue[Job] = LatestQueue(self.settings.queue_size)
+        self._lock = threading.Lock()  # guards generation, latest, last_frame and publishing order
+        self._generation = 0
+        self._latest: Latest | None = None
+        self._last_frame = self.settings.frame_id
+        self._last_marker_s = -np.inf
+        self._summary_prev = Snapshot()
+        self._completed_pub = self.create_publisher(PointCloud2, "~/completed_map", LATCHED)
+        self._observed_pub = self.create_publisher(PointCloud2, "~/observed", LATCHED)
+        self._marker_pub = self.create_publisher(MarkerArray, "~/semantic_markers", LATCHED)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._cloud_sub = self.create_subscription(PointCloud2, "cloud_in", self._on_cloud, qos_profile_sensor_data)
+        self.create_service(Empty, "~/reset", self._on_reset)
+        self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
+        self.create_timer(SUMMARY_PERIOD_S, self._log_summary)
+        self._worker = Worker(self.queue, self._process, self._idle)
+        self._worker.start()
+        self.get_logger().info(
+            f"ready: scene {self.spec.name}, models {self.model_dir}, device {self.device}, "
+            f"listening on {self._cloud_sub.topic_name}")
+
+    def _declare_parameters(self) -> Settings:
+        self.add_on_set_parameters_callback(self._check_parameters)
+        for spec in PARAMS:
+            try:
+                self.declare_parameter(spec.name, spec.default, descriptor(spec))
+            except ParameterException as exc:
+                example = f" (a {type(spec.default).__name__}, e.g. {spec.name}:={spec.default!r})"
+                hint = example if isinstance(exc, InvalidParameterTypeException) else ""
+                reason = str(exc).removesuffix(f": {spec.name}")
+                raise OlsdError(f"invalid parameter {spec.name}: {reason}{hint}") from None
+        self.add_post_set_parameters_callback(self._parameters_set)
+        return self._read_settings()
+
+    def _read_settings(self) -> Settings:
+        return Settings.from_values({p.name: self.get_parameter(p.name).value for p in PARAMS})
+
+    def _check_parameters(self, params: list[Parameter]) -> SetParametersResult:
+        for param in params:
+            reason = validate(param.name, param.value)
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    def _parameters_set(self, params: list[Parameter]) -> None:
+        self.settings = self._read_settings()
+        changes = ", ".join(f"{p.name}={p.value!r}" for p in params)
+        self.get_logger().info(f"parameters changed: {changes} (effective from the next scan)")
+
+    def close(self) -> None:
+        """Stop the worker (waits for the scan in progress)."""
+        if not self._worker.stop():
+            self.get_logger().warning("the worker did not stop within 5 s; abandoning the scan in progress")
+
+    # ----------------------------------------------------------------------------------------- input
+    def _on_cloud(self, msg: PointCloud2) -> None:
+        self.stats.received()
+        if self.queue.put(Job(msg, time.monotonic(), self._generation)):
+            self.get_logger().debug("inference busy: dropped the oldest queued scan")
+
+    # ----------------------------------------------------------------------------------------- worker
+    def _process(self, job: Job) -> None:
+        settings, start = self.settings, time.perf_counter()
+        try:
+            scan = prepare(job.msg, self.spec, settings.use_labels, settings.max_range, settings.frame_id)
+            read_ms = (time.perf_counter() - start) * 1e3
+            completion = self.pipeline.complete(scan.points, scan.labels, structure_steps=settings.structure_steps,
+                                                latent_steps=settings.latent_steps, mask_mode=settings.mask_mode,
+                                                seed=settings.seed)
+            publish_start = time.perf_counter()
+            header = Header(stamp=job.msg.header.stamp, frame_id=scan.frame_id)
+            if not self._publish(completion, header, settings, job.generation):
+                return  # reset while this scan was in flight: its result is discarded
+        except Rejected as exc:
+            self._reject(exc)
+            return
+        except Exception as exc:  # a pipeline or message failure: log and count it, keep serving
+            self._fail(exc)
+            return
+        timings = {"read_cloud": read_ms, **completion.timings_ms,
+                   "publish": (time.perf_counter() - publish_start) * 1e3,
+                   "end_to_end": (time.monotonic() - job.received_s) * 1e3}
+        self.stats.completed(timings)
+        self.get_logger().debug(
+            f"scan {header.stamp.sec}.{header.stamp.nanosec:09d}: {len(scan.points)}/{scan.num_received} points "
+            f"-> {int(np.count_nonzero(completion.grid))} voxels; "
+            + ", ".join(f"{k} {v:.0f} ms" for k, v in timings.items()))
+        self._publish_markers()
+
+    def _reject(self, exc: Rejected) -> None:
+        self.stats.rejected(exc.reason, str(exc))
+        self.get_logger().warning(f"cloud rejected ({exc.reason}): {exc}", throttle_duration_sec=LOG_THROTTLE_S)
+
+    def _fail(self, exc: Exception) -> None:
+        if not self.context.ok():
+            return  # shutting down (SIGINT): the scan in flight cannot be published any more
+        self.stats.failed(f"{type(exc).__name__}: {exc}")
+        self.get_logger().error(f"completion failed: {type(exc).__name__}: {exc}",
+                                throttle_duration_sec=LOG_THROTTLE_S)
+        self.get_logger().debug(traceback.format_exc())
+
+    def _publish(self, completion: Completion, header: Header, settings: Settings, generation: int) -> bool:
+        """Publish the clouds of `completion` unless a reset happened since the scan arrived."""
+        cloud = messages.to_ros_cloud(messages.grid_cloud(completion.grid, self.spec), header)
+        observed = (messages.to_ros_cloud(messages.grid_cloud(completion.observed, self.spec), header)
+                    if settings.publish_observed else None)
+        with self._lock:
+            if generation != self._generation:
+                return False
+            self._completed_pub.publish(cloud)
+            if observed is not None:
+                self._observed_pub.publish(observed)
+            self._latest = Latest(completion.grid, header, generation)
+            self._last_frame = header.frame_id
+        return True
+
+    def _publish_markers(self) -> None:
+        """Markers of the newest completion, if wanted, subscribed, not yet sent and the rate allows."""
+        settings, latest = self.settings, self._latest
+        if (latest is None or not settings.publish_markers or self._marker_pub.get_subscription_count() == 0
+                or time.monotonic() - self._last_marker_s < 1.0 / settings.marker_rate_hz):
+            return
+        markers = messages.semantic_markers(latest.grid, self.spec, latest.header)
+        with self._lock:
+            if latest.generation == self._generation:
+                self._marker_pub.publish(markers)
+                self._last_marker_s = time.monotonic()
+                if self._latest is latest:
+                    self._latest = None
+
+    def _idle(self) -> None:
+        """No scan waiting: send markers the rate limit held back or that a new subscriber wants."""
+        try:
+            self._publish_markers()
+        except Exception as exc:  # never let the worker thread die
+            self._fail(exc)
+
+    # ----------------------------------------------------------------------------------------- services
+    def _on_reset(self, request: Empty.Request, response: Empty.Response) -> Empty.Response:
+        with self._lock:
+            self._generation += 1
+            self.queue.clear()
+            self.stats.reset()
+            self._latest = None
+            self._summary_prev = Snapshot()
+            header = Header(stamp=self.get_clock().now().to_msg(), frame_id=self.settings.frame_id or self._last_frame)
+            empty = messages.to_ros_cloud(messages.grid_cloud(np.zeros(self.spec.grid, np.uint8), self.spec), header)
+            self._completed_pub.publish(empty)
+            self._observed_pub.publish(empty)
+            self._marker_pub.publish(MarkerArray(markers=[messages.delete_all(header)]))
+        self.get_logger().info("reset: outputs cleared, queue and counters zeroed")
+        return response
+
+    # ----------------------------------------------------------------------------------------- reporting
+    def _publish_diagnostics(self) -> None:
+        info = {"scene": self.spec.name, "device": self.device, "model dir": str(self.model_dir),
+                "input topic": self._cloud_sub.topic_name}
+        self._diag_pub.publish(messages.diagnostic_array(
+            self.stats.snapshot(self.queue.dropped), f"{self.get_name()}: semantic completion", self.device,
+            info, self._cloud_sub.topic_name, self.get_clock().now().to_msg()))
+
+    def _log_summary(self) -> None:
+        snap, prev = self.stats.snapshot(self.queue.dropped), self._summary_prev
+        self._summary_prev = snap
+        if snap.received == prev.received:
+            self.get_logger().info(f"no clouds on {self._cloud_sub.topic_name} in the last {SUMMARY_PERIOD_S:.0f} s")
+            return
+        total = snap.latency.get("total")
+        self.get_logger().info(
+            f"last {SUMMARY_PERIOD_S:.0f} s: {snap.received - prev.received} clouds, "
+            f"{snap.processed - prev.processed} completed, {max(0, snap.dropped - prev.dropped)} dropped, "
+            f"{snap.rejected_total - prev.rejected_total} rejected, {snap.errors - prev.errors} failed"
+            + (f"; total latency median {total.median_ms:.0f} ms" if total else ""))
 
 
 def main(args: list[str] | None = None) -> int:
+    """Console entry: run the node until SIGINT; 1 if start-up fails (models missing, bad parameters)."""
     import rclpy
-    from rclpy.node import Node
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
     rclpy.init(args=args)
-    node = Node("completion_node")
     try:
-        scene = node.declare_parameter("scene", "kitti").value
-        spec = get_spec(scene)
-        model_dir = node.declare_parameter("model_dir", "").value or str(default_model_dir(spec.name))
-        check_model_dir(model_dir)
-        node.get_logger().fatal("models found, but the completion pipeline is not part of this build yet")
-        return 1
+        node = CompletionNode(load_pipeline)
     except OlsdError as exc:
-        node.get_logger().fatal(str(exc))
+        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
+        rclpy.try_shutdown()
         return 1
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
     finally:
+        node.close()
         node.destroy_node()
         rclpy.try_shutdown()
+    return 0
 
 
 if __name__ == "__main__":

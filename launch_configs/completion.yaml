@@ -1,0 +1,19 @@
+# Parameters of `ros2 run olsd_ros completion_node` (defaults shown; see olsd_ros/node/params.py).
+# Use: ros2 run olsd_ros completion_node --ros-args --params-file completion.yaml
+# or the launch file beside this one. read-only = fixed at start-up.
+completion_node:
+  ros__parameters:
+    scene: kitti               # read-only; kitti or indoor: grid, voxel size and taxonomy of the models
+    model_dir: ""              # read-only; folder with vae/, structure/, latent/; "" = the shipped models of scene
+    device: auto               # read-only; auto (cuda when available), cpu or cuda
+    structure_steps: 10        # 1..1000 diffusion steps of the structure stage
+    latent_steps: 10           # 1..1000 diffusion steps of the latent (semantics) stage
+    mask_mode: occupied        # occupied or tristate (also pin ray-carved free space)
+    use_labels: true           # use the cloud's integer `label` field (raw taxonomy ids) when it has one
+    seed: 0                    # 0..2^31-1 sampler seed
+    max_range: 0.0             # m; drop points farther from the sensor; 0 = no limit
+    frame_id: ""               # output frame; "" = the input cloud's frame
+    publish_markers: true      # ~/semantic_markers, only while subscribed
+    marker_rate_hz: 1.0        # (0, 100] most marker arrays per second
+    publish_observed: false    # also publish ~/observed (the voxelized input)
+    queue_size: 1              # read-only; 1..16 scans waiting for inference (oldest dropped)

@@ -1,0 +1,105 @@
+"""ROS messages built from numpy: semantic grids -> PointCloud2 / MarkerArray, stats -> DiagnosticArray.
+
+Pure functions (no node, no DDS). A grid is uint8 [X, Y, Z] learning ids of a SceneSpec (0 = empty,
+255 = occupied without a label, drawn grey).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point
+from sensor_msgs.msg import PointCloud2, PointField
+from std_msgs.msg import ColorRGBA, Header
+from visualization_msgs.msg import Marker, MarkerArray
+
+from olsd_ros.data import pointcloud2 as pc2
+from olsd_ros.node.stats import COMPLETED, FAILED, REJECTED, Snapshot
+from olsd_ros.spec import SceneSpec
+from olsd_ros.taxonomy import IGNORE
+
+
+def class_name(spec: SceneSpec, learning_id: int) -> str:
+    """The taxonomy name of a learning id ("unlabeled" for 255)."""
+    return "unlabeled" if learning_id == IGNORE else spec.taxonomy.class_names[learning_id]
+
+
+def occupied_voxels(grid: np.ndarray, spec: SceneSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Centres float32 [M, 3] and ids uint8 [M] of the non-empty voxels, in x-outermost order."""
+    if grid.shape != spec.grid:
+        raise ValueError(f"grid shape {grid.shape} does not match the {spec.name} grid {spec.grid}")
+    index = np.argwhere(grid)
+    return spec.voxel_centers(index), grid[tuple(index.T)]
+
+
+def grid_cloud(grid: np.ndarray, spec: SceneSpec) -> pc2.PointCloud:
+    """x, y, z float32 voxel centres, `label` uint32 learning id, `rgb` packed float32 taxonomy colour."""
+    centers, ids = occupied_voxels(grid, spec)
+    return pc2.pack_columns([
+        pc2.Column("x", centers[:, 0], pc2.FLOAT32), pc2.Column("y", centers[:, 1], pc2.FLOAT32),
+        pc2.Column("z", centers[:, 2], pc2.FLOAT32), pc2.Column("label", ids.astype(np.uint32), pc2.UINT32),
+        pc2.Column("rgb", pc2.pack_rgb(spec.taxonomy.color_of(ids)), pc2.FLOAT32),
+    ])
+
+
+def to_ros_cloud(cloud: pc2.PointCloud, header: Header) -> PointCloud2:
+    """A sensor_msgs/PointCloud2 carrying `cloud` under `header`."""
+    msg = PointCloud2(header=header, height=cloud.height, width=cloud.width, is_bigendian=cloud.is_bigendian,
+                      point_step=cloud.point_step, row_step=cloud.row_step, is_dense=cloud.is_dense,
+                      fields=[PointField(name=f.name, offset=f.offset, datatype=f.datatype, count=f.count)
+                              for f in cloud.fields])
+    msg.data = cloud.data
+    return msg
+
+
+def delete_all(header: Header) -> Marker:
+    return Marker(header=header, action=Marker.DELETEALL)
+
+
+def semantic_markers(grid: np.ndarray, spec: SceneSpec, header: Header) -> MarkerArray:
+    """A DELETEALL, then one CUBE_LIST per present class (namespace = class name, id = learning id)."""
+    centers, ids = occupied_voxels(grid, spec)
+    markers = [delete_all(header)]
+    size = float(spec.voxel_size)
+    for learning_id in np.unique(ids).tolist():
+        r, g, b = (spec.taxonomy.color_of(np.uint8(learning_id)) / 255.0).tolist()
+        marker = Marker(header=header, ns=class_name(spec, learning_id), id=learning_id, type=Marker.CUBE_LIST,
+                        action=Marker.ADD, color=ColorRGBA(r=r, g=g, b=b, a=1.0))
+        marker.pose.orientation.w = 1.0
+        marker.scale.x = marker.scale.y = marker.scale.z = size
+        marker.points = [Point(x=x, y=y, z=z) for x, y, z in centers[ids == learning_id].tolist()]
+        markers.append(marker)
+    return MarkerArray(markers=markers)
+
+
+def status_of(snap: Snapshot, waiting_on: str) -> tuple[bytes, str]:
+    """Diagnostic level and message: OK after a completed scan, WARN while waiting / after a rejected
+    cloud, ERROR after a pipeline failure."""
+    if snap.last_outcome == COMPLETED:
+        total = snap.latency.get("total")
+        return DiagnosticStatus.OK, f"completed {snap.processed} scans" + (
+            f", last in {total.last_ms:.0f} ms" if total else "")
+    if snap.last_outcome == REJECTED:
+        return DiagnosticStatus.WARN, f"last cloud rejected ({snap.last_rejection})"
+    if snap.last_outcome == FAILED:
+        return DiagnosticStatus.ERROR, f"completion failed: {snap.last_error}"
+    return DiagnosticStatus.WARN, f"waiting for clouds on {waiting_on}"
+
+
+def diagnostic_array(snap: Snapshot, name: str, hardware_id: str, info: dict[str, str], waiting_on: str,
+                     stamp: object) -> DiagnosticArray:
+    """/diagnostics message: one status with `info` (device, model dir...), counters and per-stage latency."""
+    level, message = status_of(snap, waiting_on)
+    values = {
+        **info,
+        "scans received": snap.received, "scans processed": snap.processed, "queue drops": snap.dropped,
+        "rejected": snap.rejected_total,
+        **{f"rejected {reason}": count for reason, count in sorted(snap.rejected.items())},
+        "last rejection": snap.last_rejection, "pipeline errors": snap.errors, "last error": snap.last_error,
+    }
+    for stage, lat in snap.latency.items():
+        values[f"{stage} last ms"] = f"{lat.last_ms:.1f}"
+        values[f"{stage} median ms"] = f"{lat.median_ms:.1f}"
+    status = DiagnosticStatus(level=level, name=name, message=message, hardware_id=hardware_id,
+                              values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])
+    return DiagnosticArray(header=Header(stamp=stamp), status=[status])
