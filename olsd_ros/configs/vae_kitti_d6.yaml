@@ -1,5 +1,5 @@
 # Patch/graph VAE, depth_stop 6 (the paper code's released KITTI setting), kitti preset, sized for a 2-core CPU.
-# Data: olsd synth --preset kitti --seed 100 --sequences 12 --frames 20 --gt-every 2 --out data/synth_kitti_train
+# Data: olsd synth --preset kitti --seed 100 --sequences 6 --frames 20 --gt-every 2 --out data/synth_kitti_train
 #       olsd synth --preset kitti --seed 900 --sequences 3 --frames 20 --gt-every 5 --out data/synth_kitti_val
 stage: vae
 spec: kitti
@@ -8,7 +8,7 @@ device: auto
 out: runs/vae_kitti_d6
 data:
   root: data/synth_kitti_train
-  train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11"]
+  train_sequences: ["00", "01", "02", "03", "04", "05"]
   val_root: data/synth_kitti_val
   val_sequences: ["00", "01", "02"]
 model:
