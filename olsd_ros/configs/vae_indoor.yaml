@@ -11,6 +11,7 @@ data:
   train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11"]
   val_root: data/synth_indoor_val
   val_sequences: ["00", "01", "02"]
+  crop: [64, 64]            # aligned quarter-scene crops for training; evaluation uses whole scenes
 model:
   depth_stop: 5
   channels: [32, 64]

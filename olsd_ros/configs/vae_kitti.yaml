@@ -5,12 +5,14 @@ stage: vae
 spec: kitti
 seed: 0
 device: auto
+threads: 1                 # two runs share the 2 cores of the training machine
 out: runs/vae_kitti
 data:
   root: data/synth_kitti_train
   train_sequences: ["00", "01", "02", "03", "04", "05"]
   val_root: data/synth_kitti_val
   val_sequences: ["00", "01", "02"]
+  crop: [128, 128]          # train on aligned quarter-scene crops (4x cheaper); evaluate whole scenes
 model:
   depth_stop: 5
   channels: [32, 64]
@@ -22,7 +24,7 @@ model:
   loss: {beta: 0.001, split_weight: 1.0, class_weight_power: 0.5}
 train:
   steps: 1500
-  batch_size: 1
+  batch_size: 2
   lr: 0.002
   warmup_steps: 100
   ema_decay: 0.99

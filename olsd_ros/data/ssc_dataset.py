@@ -1,7 +1,9 @@
 """Datasets of SemanticKITTI-layout sequences for training: ground-truth voxel frames.
 
 Items are indexed by virtual index (see olsd_ros.train.sampler): item = v % len, and v seeds
-the augmentation (a random mirror in y, which keeps driving scenes plausible).
+the augmentation: a random mirror in y (which keeps driving scenes plausible) and, optionally, a
+random crop in x, y whose offsets are multiples of `crop_align` voxels (keep it a multiple of the
+octree's coarsest cells, 8 patches, so a crop's octree equals that part of the scene's octree).
 """
 
 from __future__ import annotations
@@ -40,9 +42,14 @@ class SemanticGridDataset(Dataset):
     """Ground-truth semantic grids: uint8 learning ids [X, Y, Z] (0 = empty, 255 = ignore)."""
 
     def __init__(self, root: str | Path, sequences: list[str], spec: SceneSpec, augment: bool = True,
-                 seed: int = 0) -> None:
+                 seed: int = 0, crop: tuple[int, int] | None = None) -> None:
         self.frames = list_voxel_frames(root, sequences)
         self.spec, self.augment, self.seed = spec, augment, seed
+        self.crop_align = 8 * spec.patch[0]
+        if crop is not None and any(c % self.crop_align or not 0 < c <= g for c, g in zip(crop, spec.grid[:2],
+                                                                                           strict=True)):
+            raise DataFormatError(f"crop {crop} must be multiples of {self.crop_align} voxels within {spec.grid[:2]}")
+        self.crop = crop
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -53,7 +60,14 @@ class SemanticGridDataset(Dataset):
         return self.spec.taxonomy.to_learning(raw, str(f.label_path))
 
     def __getitem__(self, v: int) -> torch.Tensor:
+        """uint8 [X, Y, Z] (or [cx, cy, Z] when cropping)."""
         grid = self.load(v % len(self.frames))
-        if self.augment and np.random.default_rng((self.seed, v)).random() < 0.5:
-            grid = grid[:, ::-1].copy()
+        rng = np.random.default_rng((self.seed, v))
+        if self.augment and rng.random() < 0.5:
+            grid = grid[:, ::-1]
+        if self.crop is not None:
+            (cx, cy), a = self.crop, self.crop_align
+            x0 = a * int(rng.integers(0, (grid.shape[0] - cx) // a + 1))
+            y0 = a * int(rng.integers(0, (grid.shape[1] - cy) // a + 1))
+            grid = grid[x0:x0 + cx, y0:y0 + cy]
         return torch.from_numpy(np.ascontiguousarray(grid))

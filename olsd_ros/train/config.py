@@ -39,6 +39,7 @@ class TrainConfig:
     spec: str = "kitti"
     seed: int = 0
     device: str = "auto"
+    threads: int = 0  # torch intra-op threads; 0 = torch's default (set 1 when jobs share few cores)
     data: dict[str, Any] = field(default_factory=dict)
     model: dict[str, Any] = field(default_factory=dict)
     train: OptimConfig = field(default_factory=OptimConfig)

@@ -46,6 +46,11 @@ def seed_everything(seed: int) -> None:
     torch.manual_seed(seed)
 
 
+def _single_thread_worker(_: int) -> None:
+    """Data workers decode files; one thread each keeps them from oversubscribing the cores."""
+    torch.set_num_threads(1)
+
+
 def lr_factor(step: int, warmup: int, total: int) -> float:
     """Linear warmup, then cosine decay to 10% of the peak."""
     if step < warmup:
@@ -76,6 +81,8 @@ class Trainer:
 
     def __init__(self, cfg: TrainConfig, task: Task, progress: bool = True) -> None:
         self.cfg, self.task = cfg, task
+        if cfg.threads > 0:
+            torch.set_num_threads(cfg.threads)
         self.device = resolve_device(cfg.device)
         self.dist: DistInfo = init_distributed(self.device)
         if self.device.type == "cuda" and self.dist.enabled:
@@ -148,7 +155,8 @@ class Trainer:
         workers = self.cfg.train.num_workers
         loader = DataLoader(dataset, batch_size=self.cfg.train.batch_size, sampler=sampler, num_workers=workers,
                             collate_fn=self.task.collate, persistent_workers=workers > 0,
-                            generator=torch.Generator().manual_seed(seed))  # keeps the global RNG untouched
+                            generator=torch.Generator().manual_seed(seed),  # keeps the global RNG untouched
+                            worker_init_fn=_single_thread_worker)
         return iter(loader)
 
     def evaluate(self) -> dict[str, float]:

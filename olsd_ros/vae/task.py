@@ -50,7 +50,9 @@ def class_weights(dataset: SemanticGridDataset, num_classes: int, patch: tuple[i
 
 
 class VAETask:
-    """`olsd train vae`: cfg.data = {root, train_sequences, val_sequences}; cfg.model = VAEConfig keys + `loss`."""
+    """`olsd train vae`: cfg.data = {root, train_sequences, val_sequences, val_root (default: root),
+    crop ([cx, cy] voxels: train on random aligned crops; evaluation uses whole scenes)};
+    cfg.model = VAEConfig keys + `loss` (beta, split_weight, class_weight_power, weight_frames)."""
 
     def __init__(self, cfg: TrainConfig) -> None:
         self.cfg = cfg
@@ -60,10 +62,11 @@ class VAETask:
         for key in ("root", "train_sequences", "val_sequences"):
             if key not in cfg.data:
                 raise ConfigError(f"data: missing {key!r} (root of sequences/, and lists of sequence names)")
+        crop = cfg.data.get("crop")
         self.train_set = SemanticGridDataset(cfg.data["root"], list(cfg.data["train_sequences"]), self.spec,
-                                             augment=True, seed=cfg.seed)
-        self.val_set = SemanticGridDataset(cfg.data["root"], list(cfg.data["val_sequences"]), self.spec,
-                                           augment=False)
+                                             augment=True, seed=cfg.seed, crop=tuple(crop) if crop else None)
+        self.val_set = SemanticGridDataset(cfg.data.get("val_root", cfg.data["root"]),
+                                           list(cfg.data["val_sequences"]), self.spec, augment=False)
         self.weights = class_weights(self.train_set, self.vae_cfg.num_classes, self.vae_cfg.patch,
                                      int(self.loss_cfg["weight_frames"]), float(self.loss_cfg["class_weight_power"]))
 
