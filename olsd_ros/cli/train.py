@@ -6,7 +6,11 @@ import argparse
 import importlib
 
 # stage -> "module:Task class"; each task builds its model and datasets from a TrainConfig
-TASKS = {"vae": "olsd_ros.vae.task:VAETask", "structure": "olsd_ros.structure.task:StructureTask"}
+TASKS = {
+    "vae": "olsd_ros.vae.task:VAETask",
+    "structure": "olsd_ros.structure.task:StructureTask",
+    "latent": "olsd_ros.latent.task:LatentTask",
+}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

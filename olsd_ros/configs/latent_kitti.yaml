@@ -4,6 +4,7 @@ stage: latent
 spec: kitti
 seed: 0
 device: auto
+threads: 1
 out: runs/latent_kitti
 data:
   vae: runs/vae_kitti/model          # the trained VAE (its checksum is recorded; a cache of another VAE is refused)
@@ -11,7 +12,7 @@ data:
   cache: runs/latent_cache_kitti_train
   val_root: data/synth_kitti_val
   val_cache: runs/latent_cache_kitti_val
-  train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11"]
+  train_sequences: ["00", "01", "02", "03", "04", "05"]
   val_sequences: ["00", "01", "02"]
 model:
   channels: [64, 128]                # graph depths 5 and 4

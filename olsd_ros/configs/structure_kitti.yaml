@@ -1,16 +1,19 @@
-# Structure diffusion (stage 1), kitti preset: `olsd train structure --config olsd_ros/configs/structure_kitti.yaml`
+# Structure diffusion (stage 1), kitti preset, sized for a 2-core CPU:
+#   olsd train structure --config olsd_ros/configs/structure_kitti.yaml
+# Data: olsd synth --preset kitti --seed 100 --sequences 6 --frames 20 --gt-every 2 --out data/synth_kitti_train
 stage: structure
 spec: kitti
 seed: 0
 device: auto
+threads: 1
 out: runs/structure_kitti
 data:
-  root: data/synth_kitti          # sequences/NN/voxels/*.label (olsd synth output or SemanticKITTI)
-  train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "09", "10"]
-  val_sequences: ["08"]
+  root: data/synth_kitti_train    # sequences/NN/voxels/*.label (olsd synth output or SemanticKITTI)
+  train_sequences: ["00", "01", "02", "03", "04"]
+  val_sequences: ["05"]
   augment: true
 model:
-  channels: [32, 64, 128]
+  channels: [16, 32, 64]
   blocks_per_level: 1
   groups: 8
   dropout: 0.0
@@ -23,15 +26,15 @@ model:
   clip: 1.0
   eval: {timesteps: [50, 250, 500, 750], samples: 4, steps: 10}
 train:
-  steps: 20000
+  steps: 3000
   batch_size: 4
-  lr: 0.0002
+  lr: 0.0005
   weight_decay: 0.01
-  warmup_steps: 500
+  warmup_steps: 100
   grad_clip: 1.0
-  ema_decay: 0.999
-  num_workers: 2
-  eval_every: 1000
-  ckpt_every: 1000
-  log_every: 50
-  eval_batches: 8
+  ema_decay: 0.995
+  num_workers: 1
+  eval_every: 500
+  ckpt_every: 250
+  log_every: 25
+  eval_batches: 4

@@ -1,0 +1,98 @@
+"""Inference with a trained latent-diffusion model: generation and completion of node latents on a structure.
+
+Inputs are the OctreeGraphs of stage 1's structure (any octree of depth >= 5; the graphs the U-Net needs are
+built if missing); outputs are latents [N5, C] in VAE units on the rows of its depth-5 graph, for
+`GraphVAE.decode(z, graphs, known_depth=5)`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+
+from olsd_ros.diffusion import ModelFn, RePaint, masked_sample, sample
+from olsd_ros.latent.config import LatentConfig, LatentScale
+from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
+from olsd_ros.latent.unet import LatentUNet
+from olsd_ros.train.checkpoint import CheckpointError, load_model, read_config
+from olsd_ros.vae.graphs import OctreeGraphs
+
+STAGE = "latent"
+
+
+def as_model_fn(unet: torch.nn.Module, graphs: OctreeGraphs) -> ModelFn:
+    """Wrap a LatentUNet on fixed graphs as a sampler model `model_fn(x [N5, C], t: int)`."""
+    b = graphs.octree.batch_size
+    return lambda x, t: unet(x, torch.full((b,), t, device=x.device, dtype=torch.long), graphs)
+
+
+def split_model_config(model: dict) -> tuple[LatentConfig, LatentScale, str | None]:
+    """A checkpoint's `model` mapping -> (config, scale, VAE checksum)."""
+    values = {k: v for k, v in model.items() if k not in ("scale", "vae_sha256", "eval")}
+    return LatentConfig.from_dict(values), LatentScale.from_dict(model["scale"]), model.get("vae_sha256")
+
+
+class LatentModel:
+    """A LatentUNet with its schedule and latent scale; the VAE it was trained for is `vae_sha256`."""
+
+    def __init__(self, unet: LatentUNet, config: LatentConfig, scale: LatentScale, vae_sha256: str | None = None,
+                 device: torch.device | str = "cpu", spec: str | None = None) -> None:
+        self.device = torch.device(device)
+        self.unet = unet.to(self.device).eval().requires_grad_(False)
+        self.config, self.scale, self.vae_sha256, self.spec = config, scale, vae_sha256, spec
+        self.schedule = config.build_schedule()
+
+    @classmethod
+    def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
+                        spec: str | None = None) -> LatentModel:
+        """Load `stage_dir` (config.yaml + model.safetensors, checksum-verified); `spec` checks the preset."""
+        meta, state = load_model(stage_dir, STAGE, spec)
+        try:
+            config, scale, vae_sha256 = split_model_config(meta["model"])
+            unet = config.build_unet()
+            unet.load_state_dict(state)
+        except (KeyError, TypeError, RuntimeError) as exc:
+            raise CheckpointError(f"{Path(stage_dir) / 'config.yaml'}: does not describe these weights ({exc})") \
+                from None
+        return cls(unet, config, scale, vae_sha256, device, meta.get("spec"))
+
+    def check_vae(self, vae_dir: str | Path) -> None:
+        """CheckpointError unless the VAE of `vae_dir` is the one this model's latents come from."""
+        sha = read_config(vae_dir).get("weights", {}).get("sha256")
+        if self.vae_sha256 is not None and sha != self.vae_sha256:
+            raise CheckpointError(f"{vae_dir}: VAE {str(sha)[:12]}... is not the VAE this latent model was trained "
+                                  f"on ({self.vae_sha256[:12]}...)")
+
+    def _graphs(self, graphs: OctreeGraphs) -> OctreeGraphs:
+        return unet_graphs(graphs_to(graphs, self.device), self.unet.lowest_depth)
+
+    def _shape(self, graphs: OctreeGraphs) -> tuple[int, int]:
+        return graphs.graphs[LATENT_DEPTH].num_nodes, self.config.latent_dim
+
+    @torch.inference_mode()
+    def generate(self, graphs: OctreeGraphs, steps: int = 20, generator: torch.Generator | None = None,
+                 eta: float = 0.0, progress: bool = False) -> torch.Tensor:
+        """Latents float32 [N5, C] (VAE units) for the depth-5 graph of `graphs`, from `steps` DDIM steps."""
+        c, graphs = self.config, self._graphs(graphs)
+        x = sample(as_model_fn(self.unet, graphs), self._shape(graphs), self.schedule, steps, c.prediction_type,
+                   "ddim", eta, c.spacing, c.clip, generator, self.device, progress=progress)
+        return self.scale.unscaled(x)
+
+    @torch.inference_mode()
+    def complete(self, graphs: OctreeGraphs, x_ref: torch.Tensor, mask: torch.Tensor, steps: int = 20,
+                 repaint: RePaint | None = None, generator: torch.Generator | None = None, eta: float = 0.0,
+                 progress: bool = False) -> torch.Tensor:
+        """Latents [N5, C] (VAE units) with the rows mask [N5, 1] == 1 anchored to x_ref [N5, C] (VAE units).
+
+        Postconditioned blending at every step (optionally RePaint); masked rows come out exactly x_ref.
+        """
+        c, graphs = self.config, self._graphs(graphs)
+        shape = self._shape(graphs)
+        if tuple(x_ref.shape) != shape or tuple(mask.shape) != (shape[0], 1):
+            raise ValueError(f"x_ref {tuple(x_ref.shape)} / mask {tuple(mask.shape)}: expected {shape} / "
+                             f"({shape[0]}, 1) for this graph")
+        x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
+        x = masked_sample(as_model_fn(self.unet, graphs), self.scale.scaled(x_ref), mask, self.schedule, steps,
+                          c.prediction_type, "ddim", eta, c.spacing, c.clip, repaint, shape, generator, progress)
+        return torch.where(mask > 0, x_ref, self.scale.unscaled(x))
