@@ -1,0 +1,106 @@
+"""`olsd complete`, `olsd generate`, `olsd extend`: the pipeline on files.
+
+Outputs are SemanticKITTI voxel label files (uint16 raw ids, 256x256x32 for kitti), inverse-mapped
+from learning ids as the official evaluation expects; `--png` adds a bird's-eye picture.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from olsd_ros.diffusion import RePaint
+    from olsd_ros.pipeline import Completion, CompletionPipeline
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--model", required=True, help="model dir with vae/, structure/, latent/ (e.g. models/kitti)")
+    p.add_argument("--out", required=True, help="output voxel .label file (uint16 raw ids)")
+    p.add_argument("--structure-steps", type=int, default=10, help="DDIM steps of stage 1")
+    p.add_argument("--latent-steps", type=int, default=10, help="DDIM steps of stage 2")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--samples", type=int, default=1, help="samples; >1 also writes OUT.uncertainty.npy")
+    p.add_argument("--repaint", type=int, nargs=2, metavar=("JUMP", "N"), help="RePaint jump length and count")
+    p.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
+    p.add_argument("--png", help="also write a bird's-eye PNG")
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    c = subparsers.add_parser("complete", help="complete one scan into a semantic voxel grid")
+    c.add_argument("scan", help="scan .bin (float32 x,y,z,intensity, sensor frame)")
+    c.add_argument("--labels", help="point labels .label (raw ids) to anchor the semantics")
+    c.add_argument("--mask-mode", choices=("occupied", "tristate"), default="occupied")
+    c.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
+    _common(c)
+    c.set_defaults(func=run_complete)
+    g = subparsers.add_parser("generate", help="generate a scene unconditionally")
+    _common(g)
+    g.set_defaults(func=run_generate)
+    e = subparsers.add_parser("extend", help="outpaint a scene beyond its +x border")
+    e.add_argument("scene", help="voxel .label file (uint16 raw ids) of the scene to extend")
+    e.add_argument("--shift-x", type=int, default=128, help="voxels to move the scene towards -x")
+    _common(e)
+    e.set_defaults(func=run_extend)
+
+
+def _repaint(args: argparse.Namespace) -> RePaint | None:
+    from olsd_ros.diffusion import RePaint
+
+    return RePaint(*args.repaint) if args.repaint else None
+
+
+def _write(args: argparse.Namespace, pipeline: CompletionPipeline, result: Completion, title: str) -> int:
+    import numpy as np
+
+    from olsd_ros.data import semantickitti as sk
+
+    tax = pipeline.spec.taxonomy
+    sk.write_voxel_labels(args.out, tax.to_raw(result.grid))
+    if result.uncertainty is not None:
+        np.save(f"{args.out}.uncertainty.npy", result.uncertainty)
+    if args.png:
+        from olsd_ros.viz.bev import grid_bev, save_panels
+
+        panels = [("input", grid_bev(result.observed, tax))] if result.observed.any() else []
+        panels.append((title, grid_bev(result.grid, tax)))
+        save_panels(args.png, panels, tax, pipeline.spec, np.unique(result.grid))
+    timings = ", ".join(f"{k} {v:.0f} ms" for k, v in result.timings_ms.items())
+    print(f"{args.out}: {int((result.grid > 0).sum())} occupied voxels ({timings})")
+    for note in result.notes:
+        print(f"note: {note}")
+    return 0
+
+
+def run_complete(args: argparse.Namespace) -> int:
+    from olsd_ros.data import semantickitti as sk
+    from olsd_ros.pipeline import CompletionPipeline
+
+    pipeline = CompletionPipeline.from_pretrained(args.model, args.device)
+    scan = sk.read_scan(args.scan)
+    labels = None
+    if args.labels:
+        labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
+    result = pipeline.complete(scan[:, :3], labels, args.structure_steps, args.latent_steps, args.mask_mode,
+                               args.seed, _repaint(args), args.samples, args.max_range)
+    return _write(args, pipeline, result, "completion")
+
+
+def run_generate(args: argparse.Namespace) -> int:
+    from olsd_ros.pipeline import CompletionPipeline
+
+    pipeline = CompletionPipeline.from_pretrained(args.model, args.device)
+    result = pipeline.generate(args.seed, args.structure_steps, args.latent_steps, args.samples)
+    return _write(args, pipeline, result, "generated")
+
+
+def run_extend(args: argparse.Namespace) -> int:
+    from olsd_ros.data import semantickitti as sk
+    from olsd_ros.pipeline import CompletionPipeline
+
+    pipeline = CompletionPipeline.from_pretrained(args.model, args.device)
+    raw = sk.read_voxel_labels(args.scene, pipeline.spec.grid)
+    scene = pipeline.spec.taxonomy.to_learning(raw, args.scene)
+    result = pipeline.extend(scene, args.shift_x, args.seed, args.structure_steps, args.latent_steps,
+                             _repaint(args), args.samples)
+    return _write(args, pipeline, result, "extended")

@@ -1,0 +1,239 @@
+"""The completion pipeline (no ROS): cloud -> grid -> structure -> graph -> latents -> voxels.
+
+`CompletionPipeline.from_pretrained(model_dir)` loads `vae/`, `structure/` and `latent/` stage
+directories. `complete` runs structure diffusion blended with the scan's coarse cells, latent
+diffusion on the dual octree graph blended with the latents of the labeled input voxels, and the
+VAE decoder; `generate` is the same with nothing known; `extend` outpaints a scene shifted along x.
+Results are uint8 learning-id grids [X, Y, Z] of the spec with per-stage timings (ms). The same
+seed gives the same result on the same device.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from olsd_ros.diffusion import RePaint
+from olsd_ros.errors import DataFormatError
+from olsd_ros.grid import carving
+from olsd_ros.grid import voxelize as vz
+from olsd_ros.latent.blend import known_latents
+from olsd_ros.latent.graphs import latent_graphs
+from olsd_ros.latent.model import LatentModel
+from olsd_ros.models_dir import check_model_dir
+from olsd_ros.spec import SceneSpec, get_spec
+from olsd_ros.structure.masks import check_mode, condition_from_state
+from olsd_ros.structure.model import StructureModel
+from olsd_ros.taxonomy import IGNORE
+from olsd_ros.train.checkpoint import CheckpointError
+from olsd_ros.train.config import resolve_device
+from olsd_ros.vae.graphs import OctreeGraphs
+from olsd_ros.vae.model import GraphVAE
+from olsd_ros.vae.pretrained import load_vae
+
+
+@dataclass
+class Completion:
+    """grid: uint8 [X, Y, Z] learning ids (the first sample); observed: uint8 [X, Y, Z] the voxelized input
+    (IGNORE where hit without a label); uncertainty: float32 [X, Y, Z] share of samples disagreeing with the
+    per-voxel majority (None for one sample); split_grid: bool [32, 32, 16] stage 1's structure."""
+
+    grid: np.ndarray
+    observed: np.ndarray
+    split_grid: np.ndarray
+    timings_ms: dict[str, float]
+    uncertainty: np.ndarray | None = None
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class SamplingOptions:
+    structure_steps: int = 10
+    latent_steps: int = 10
+    mask_mode: str = "occupied"
+    repaint: RePaint | None = None
+    seed: int = 0
+    num_samples: int = 1
+
+
+class _Timer:
+    def __init__(self, device: torch.device) -> None:
+        self.device, self.ms = device, {}
+
+    @contextmanager
+    def __call__(self, stage: str) -> Iterator[None]:
+        t0 = time.perf_counter()
+        yield
+        if self.device.type == "cuda":
+            torch.cuda.synchronize(self.device)
+        self.ms[stage] = self.ms.get(stage, 0.0) + (time.perf_counter() - t0) * 1e3
+
+
+def _majority(grids: torch.Tensor, num_classes: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """Per-voxel majority [X, Y, Z] of grids [S, X, Y, Z] and the share of samples disagreeing with it."""
+    votes = torch.nn.functional.one_hot(grids.long(), num_classes).sum(0)
+    mode = votes.argmax(-1)
+    return mode.to(torch.uint8), 1.0 - votes.max(-1).values.float() / grids.shape[0]
+
+
+class CompletionPipeline:
+    """Structure model + latent model + VAE of one scene spec, on one device."""
+
+    def __init__(self, spec: SceneSpec, vae: GraphVAE, structure: StructureModel, latent: LatentModel,
+                 device: torch.device) -> None:
+        self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
+
+    @classmethod
+    def from_pretrained(cls, model_dir: str | Path, device: str = "auto") -> CompletionPipeline:
+        """Load `model_dir/{vae,structure,latent}`; CheckpointError / OlsdError naming what is wrong."""
+        model_dir = check_model_dir(model_dir)
+        dev = resolve_device(device)
+        structure = StructureModel.from_pretrained(model_dir / "structure", dev)
+        spec = get_spec(str(structure.spec))
+        vae = load_vae(model_dir / "vae", dev, spec.name)
+        latent = LatentModel.from_pretrained(model_dir / "latent", dev, spec.name)
+        latent.check_vae(model_dir / "vae")
+        if vae.cfg.depth_stop != 5:
+            raise CheckpointError(f"{model_dir / 'vae'}: the pipeline needs a VAE with depth_stop 5 "
+                                  f"(latents on stage 1's depth-5 graph), got {vae.cfg.depth_stop}")
+        return cls(spec, vae, structure, latent, dev)
+
+    # ---- inputs --------------------------------------------------------------------------------
+    def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
+                notes: list[str]) -> tuple[np.ndarray, np.ndarray | None]:
+        pts = vz.check_points(points, "points")
+        if len(pts) == 0:
+            raise DataFormatError("points: the scan has no points")
+        if labels is not None:
+            labels = np.asarray(labels)
+            if labels.shape != (len(pts),):
+                raise DataFormatError(f"labels: expected [{len(pts)}] (one learning id per point), got {labels.shape}")
+            if labels.size and int(labels.max()) >= self.spec.num_classes and not np.all(
+                    (labels < self.spec.num_classes) | (labels == IGNORE)):
+                raise DataFormatError(f"labels: learning ids must be < {self.spec.num_classes} or {IGNORE}")
+        finite = np.isfinite(pts).all(axis=1)
+        if not finite.any():
+            raise DataFormatError(f"points: all {len(pts)} points have NaN or infinite coordinates")
+        if not finite.all():
+            notes.append(f"dropped {int((~finite).sum())} non-finite points")
+        in_range = finite & (np.linalg.norm(np.where(finite[:, None], pts, 0.0), axis=1) <= max_range)
+        if not in_range.any():
+            raise DataFormatError(f"points: all {len(pts)} points lie beyond max_range {max_range} m")
+        return pts[in_range], (labels[in_range] if labels is not None else None)
+
+    def _generator(self, seed: int) -> torch.Generator:
+        return torch.Generator(device=self.device).manual_seed(seed)
+
+    # ---- stages --------------------------------------------------------------------------------
+    def _decode(self, graphs: OctreeGraphs, z: torch.Tensor) -> torch.Tensor:
+        decoded = self.vae.decode(z, graphs, known_depth=5)
+        b = graphs.octree.batch_size
+        return self.vae.to_grid(decoded, (b, *self.spec.grid))
+
+    def _run(self, state: np.ndarray | None, known_grid: np.ndarray | None, opts: SamplingOptions,
+             timer: _Timer) -> tuple[torch.Tensor, torch.Tensor]:
+        """(grids uint8 [S, X, Y, Z], split grids bool [S, 32, 32, 16]) given a coarse tri-state (None: nothing
+        known) and a known semantic grid for the latent blending (None: no semantics known)."""
+        gen = self._generator(opts.seed)
+        s = opts.num_samples
+        with timer("structure"):
+            if state is None:
+                split = self.structure.generate(s, opts.structure_steps, gen)
+            else:
+                x_ref, mask = condition_from_state(state, opts.mask_mode)
+                split = self.structure.complete(x_ref, mask, opts.structure_steps, opts.repaint, gen, batch=s)
+        with timer("graph"):
+            graphs = latent_graphs(split.to(self.device), self.vae.cfg.full_depth, self.vae.cfg.cross_depth)
+        with timer("latent"):
+            if known_grid is None:
+                z = self.latent.generate(graphs, opts.latent_steps, gen)
+            else:
+                grid = torch.from_numpy(known_grid).to(self.device)[None].expand(s, -1, -1, -1).contiguous()
+                coarse_state = None
+                if state is not None and opts.mask_mode == "tristate":
+                    coarse_state = torch.from_numpy(state)[None].expand(s, -1, -1, -1)
+                x_ref, mask = known_latents(self.vae, grid, graphs, coarse_state)
+                z = self.latent.complete(graphs, x_ref, mask, opts.latent_steps, opts.repaint, gen)
+        with timer("decode"), torch.no_grad():
+            grids = self._decode(graphs, z)
+        return grids, split
+
+    def _finish(self, grids: torch.Tensor, split: torch.Tensor, observed: np.ndarray, timer: _Timer,
+                notes: list[str], t0: float) -> Completion:
+        uncertainty = None
+        if grids.shape[0] > 1:
+            _, disagree = _majority(grids, self.spec.num_classes)
+            uncertainty = disagree.cpu().numpy()
+        timer.ms["total"] = (time.perf_counter() - t0) * 1e3
+        return Completion(grids[0].cpu().numpy(), observed, split[0].cpu().numpy(), dict(timer.ms), uncertainty,
+                          notes)
+
+    # ---- public API ----------------------------------------------------------------------------
+    @torch.no_grad()
+    def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = 10,
+                 latent_steps: int = 10, mask_mode: str = "occupied", seed: int = 0, repaint: RePaint | None = None,
+                 num_samples: int = 1, max_range: float = 80.0) -> Completion:
+        """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
+
+        With labels, the labeled voxels are encoded by the VAE and anchor the latents at observed nodes;
+        a scan with no point inside the volume degrades to generation (and says so in `notes`).
+        """
+        t0, notes = time.perf_counter(), []
+        opts = SamplingOptions(structure_steps, latent_steps, check_mode(mask_mode), repaint, seed, num_samples)
+        timer = _Timer(self.device)
+        with timer("voxelize"):
+            pts, labels = self._points(points, labels, max_range, notes)
+            if labels is None:
+                observed = vz.occupancy(pts, self.spec).astype(np.uint8) * IGNORE
+            else:
+                observed = vz.semantic_grid(pts, labels, self.spec)
+            if opts.mask_mode == "tristate":
+                state = carving.coarse_tri_state(carving.tri_state(pts, self.spec, max_range), self.spec)
+            else:
+                occ = vz.coarse_occupancy(observed > 0, self.spec)
+                state = np.where(occ, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8)
+        if not (observed > 0).any():
+            notes.append("empty scan: no point inside the scene volume, generated unconditionally")
+            grids, split = self._run(None, None, opts, timer)
+            return self._finish(grids, split, observed, timer, notes, t0)
+        known = observed if labels is not None and ((observed > 0) & (observed != IGNORE)).any() else None
+        grids, split = self._run(state, known, opts, timer)
+        return self._finish(grids, split, observed, timer, notes, t0)
+
+    @torch.no_grad()
+    def generate(self, seed: int = 0, structure_steps: int = 10, latent_steps: int = 10,
+                 num_samples: int = 1) -> Completion:
+        """An unconditional scene."""
+        t0, timer = time.perf_counter(), _Timer(self.device)
+        opts = SamplingOptions(structure_steps, latent_steps, seed=seed, num_samples=num_samples)
+        grids, split = self._run(None, None, opts, timer)
+        return self._finish(grids, split, np.zeros(self.spec.grid, dtype=np.uint8), timer, [], t0)
+
+    @torch.no_grad()
+    def extend(self, scene: np.ndarray, shift: int, seed: int = 0, structure_steps: int = 10,
+               latent_steps: int = 10, repaint: RePaint | None = None, num_samples: int = 1) -> Completion:
+        """Outpaint: move scene uint8 [X, Y, Z] (learning ids) by `shift` voxels towards -x, keep the part that
+        stays inside (known exactly, occupied and empty alike) and synthesize the new strip at +x."""
+        scene = np.asarray(scene)
+        if scene.shape != self.spec.grid:
+            raise DataFormatError(f"scene: expected a {self.spec.grid} grid, got {scene.shape}")
+        step = self.spec.coarse_factor[0]
+        if not 0 < shift < self.spec.grid[0] or shift % step:
+            raise DataFormatError(f"shift must be a multiple of {step} voxels (one coarse cell) "
+                                  f"in 1..{self.spec.grid[0] - 1}, got {shift}")
+        t0, timer = time.perf_counter(), _Timer(self.device)
+        known = np.zeros_like(scene)
+        known[: scene.shape[0] - shift] = scene[shift:]
+        occ = vz.coarse_occupancy((known > 0) & (known != IGNORE), self.spec)
+        cells = shift // step
+        state = np.where(occ, carving.OCCUPIED, carving.FREE).astype(np.uint8)
+        state[self.spec.coarse[0] - cells:] = carving.UNKNOWN
+        opts = SamplingOptions(structure_steps, latent_steps, "tristate", repaint, seed, num_samples)
+        grids, split = self._run(state, known, opts, timer)
+        return self._finish(grids, split, known, timer, [f"shifted by {shift} voxels along x"], t0)

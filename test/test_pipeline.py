@@ -1,0 +1,114 @@
+"""The completion pipeline end to end on tiny trained models: invariants, determinism, bad input, CLI."""
+
+import numpy as np
+import pytest
+from tiny_models import tiny_model_dir
+
+from olsd_ros.cli.main import main
+from olsd_ros.data import semantickitti as sk
+from olsd_ros.errors import DataFormatError, OlsdError
+from olsd_ros.grid import carving
+from olsd_ros.grid import voxelize as vz
+from olsd_ros.pipeline import CompletionPipeline
+from olsd_ros.spec import KITTI
+
+STAGES = {"voxelize", "structure", "graph", "latent", "decode", "total"}
+
+
+@pytest.fixture(scope="module")
+def models(tmp_path_factory):
+    return tiny_model_dir(tmp_path_factory.mktemp("pipeline"))
+
+
+@pytest.fixture(scope="module")
+def pipeline(models):
+    return CompletionPipeline.from_pretrained(models, "cpu")
+
+
+@pytest.fixture(scope="module")
+def scan(kitti_seq):
+    points = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")[:, :3]
+    labels = KITTI.taxonomy.to_learning(sk.read_point_labels(kitti_seq / "labels" / "000000.label"))
+    return points, labels
+
+
+def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
+    points, labels = scan
+    a = pipeline.complete(points, labels, 3, 3, seed=1)
+    assert a.grid.shape == KITTI.grid and a.grid.dtype == np.uint8 and set(a.timings_ms) == STAGES
+    observed_cells = vz.coarse_occupancy(vz.occupancy(points, KITTI), KITTI)
+    assert a.split_grid[observed_cells].all()  # the structure stage keeps every observed-occupied cell
+    b = pipeline.complete(points, labels, 3, 3, seed=1)
+    assert np.array_equal(a.grid, b.grid) and np.array_equal(a.split_grid, b.split_grid)
+    c = pipeline.complete(points, labels, 3, 3, seed=2)
+    assert not np.array_equal(a.split_grid, c.split_grid)
+    unlabeled = pipeline.complete(points, None, 3, 3, seed=1)
+    assert unlabeled.split_grid[observed_cells].all() and (unlabeled.observed[unlabeled.observed > 0] == 255).all()
+
+
+def test_tristate_keeps_carved_cells_free(pipeline, scan):
+    points, labels = scan
+    result = pipeline.complete(points, labels, 3, 3, mask_mode="tristate", seed=0)
+    state = carving.coarse_tri_state(carving.tri_state(points, KITTI), KITTI)
+    assert not result.split_grid[state == carving.FREE].any()
+    assert result.split_grid[state == carving.OCCUPIED].all()
+
+
+def test_samples_give_uncertainty(pipeline, scan):
+    points, labels = scan
+    result = pipeline.complete(points, labels, 2, 2, seed=0, num_samples=2)
+    assert result.uncertainty is not None and result.uncertainty.shape == KITTI.grid
+    assert 0.0 <= result.uncertainty.min() and result.uncertainty.max() <= 0.5
+
+
+def test_generate_and_extend(pipeline):
+    scene = pipeline.generate(seed=3, structure_steps=2, latent_steps=2)
+    assert scene.grid.shape == KITTI.grid
+    extended = pipeline.extend(scene.grid, 128, seed=0, structure_steps=2, latent_steps=2)
+    kept = vz.block_any(scene.grid[128:] > 0, KITTI.coarse_factor)
+    assert np.array_equal(extended.split_grid[:16], kept)  # the known half, occupied and empty cells alike
+    with pytest.raises(DataFormatError, match="multiple of 8"):
+        pipeline.extend(scene.grid, 3)
+
+
+def test_bad_input(pipeline, scan):
+    points, labels = scan
+    with pytest.raises(DataFormatError, match="no points"):
+        pipeline.complete(np.zeros((0, 3)))
+    with pytest.raises(DataFormatError, match="NaN"):
+        pipeline.complete(np.full((10, 3), np.nan))
+    with pytest.raises(DataFormatError, match="one learning id per point"):
+        pipeline.complete(points, labels[:-1])
+    with pytest.raises(DataFormatError, match="beyond max_range"):
+        pipeline.complete(points * 1000.0, max_range=80.0)
+    behind = np.array([[-5.0, 0.0, 0.0], [-10.0, 2.0, 0.0]])  # finite, in range, outside the forward volume
+    result = pipeline.complete(behind, None, 2, 2)
+    assert any("generated unconditionally" in n for n in result.notes)
+    noisy = np.concatenate([points, np.full((5, 3), np.nan)])
+    assert any("non-finite" in n for n in pipeline.complete(noisy, None, 2, 2).notes)
+
+
+def test_missing_stage_is_named(models, tmp_path):
+    import shutil
+
+    broken = tmp_path / "broken"
+    shutil.copytree(models, broken)
+    shutil.rmtree(broken / "latent")
+    with pytest.raises(OlsdError, match="latent"):
+        CompletionPipeline.from_pretrained(broken, "cpu")
+
+
+def test_cli_complete_generate_extend(models, kitti_seq, tmp_path):
+    out = tmp_path / "000000.label"
+    assert main(["complete", str(kitti_seq / "velodyne" / "000000.bin"), "--labels",
+                 str(kitti_seq / "labels" / "000000.label"), "--model", str(models), "--out", str(out),
+                 "--structure-steps", "2", "--latent-steps", "2", "--png", str(tmp_path / "c.png")]) == 0
+    raw = sk.read_voxel_labels(out, KITTI.grid)
+    assert set(np.unique(raw).tolist()) <= set(KITTI.taxonomy.learning_map_inv.values())
+    assert (tmp_path / "c.png").stat().st_size > 1000
+    gen = tmp_path / "gen.label"
+    assert main(["generate", "--model", str(models), "--out", str(gen), "--structure-steps", "2",
+                 "--latent-steps", "2"]) == 0
+    assert main(["extend", str(gen), "--shift-x", "64", "--model", str(models), "--out", str(tmp_path / "x.label"),
+                 "--structure-steps", "2", "--latent-steps", "2"]) == 0
+    assert main(["complete", str(tmp_path / "missing.bin"), "--model", str(models), "--out", str(out)]) == 2

@@ -1,0 +1,37 @@
+"""Train tiny VAE, structure and latent models on toy scenes and assemble a pipeline model dir (test fixture)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import yaml
+from toy_scenes import write_toy_sequences
+
+from olsd_ros.cli.main import main
+
+CONFIGS = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs"
+
+
+def _train(stage: str, tmp: Path, data: dict, steps: int | None = None) -> Path:
+    cfg = yaml.safe_load((CONFIGS / f"{stage}_tiny.yaml").read_text())
+    cfg["out"], cfg["data"] = str(tmp / stage), data
+    if steps is not None:
+        cfg["train"].update(steps=steps, eval_every=steps, ckpt_every=steps)
+    path = tmp / f"{stage}.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    assert main(["train", stage, "--config", str(path), "--no-progress"]) == 0
+    return tmp / stage / "model"
+
+
+def tiny_model_dir(tmp: Path) -> Path:
+    """tmp/models/{vae,structure,latent}: tiny models trained a few steps on toy sequences 00 and 01."""
+    data = write_toy_sequences(tmp / "data", {"00": 4, "01": 2})
+    split = {"root": str(data), "train_sequences": ["00"], "val_sequences": ["01"]}
+    vae = _train("vae", tmp, split, steps=10)
+    structure = _train("structure", tmp, split)
+    latent = _train("latent", tmp, {**split, "vae": str(vae), "cache": str(tmp / "cache")})
+    models = tmp / "models"
+    for name, src in (("vae", vae), ("structure", structure), ("latent", latent)):
+        shutil.copytree(src, models / name)
+    return models
