@@ -141,13 +141,20 @@ class CompletionPipeline:
         """(grids uint8 [S, X, Y, Z], split grids bool [S, 32, 32, 16]) given a coarse tri-state (None: nothing
         known) and a known semantic grid for the latent blending (None: no semantics known)."""
         gen = self._generator(opts.seed)
-        s = opts.num_samples
         with timer("structure"):
             if state is None:
-                split = self.structure.generate(s, opts.structure_steps, gen)
+                split = self.structure.generate(opts.num_samples, opts.structure_steps, gen)
             else:
                 x_ref, mask = condition_from_state(state, opts.mask_mode)
-                split = self.structure.complete(x_ref, mask, opts.structure_steps, opts.repaint, gen, batch=s)
+                split = self.structure.complete(x_ref, mask, opts.structure_steps, opts.repaint, gen,
+                                                batch=opts.num_samples)
+        tri = state if state is not None and opts.mask_mode == "tristate" else None
+        return self._semantics(split, known_grid, tri, opts, timer, gen), split
+
+    def _semantics(self, split: torch.Tensor, known_grid: np.ndarray | None, coarse_state: np.ndarray | None,
+                   opts: SamplingOptions, timer: _Timer, gen: torch.Generator) -> torch.Tensor:
+        """Stage 2 and decoding on split grids bool [S, 32, 32, 16] -> uint8 grids [S, X, Y, Z]."""
+        s = split.shape[0]
         with timer("graph"):
             graphs = latent_graphs(split.to(self.device), self.vae.cfg.full_depth, self.vae.cfg.cross_depth)
         with timer("latent"):
@@ -155,14 +162,11 @@ class CompletionPipeline:
                 z = self.latent.generate(graphs, opts.latent_steps, gen)
             else:
                 grid = torch.from_numpy(known_grid).to(self.device)[None].expand(s, -1, -1, -1).contiguous()
-                coarse_state = None
-                if state is not None and opts.mask_mode == "tristate":
-                    coarse_state = torch.from_numpy(state)[None].expand(s, -1, -1, -1)
-                x_ref, mask = known_latents(self.vae, grid, graphs, coarse_state)
+                state = None if coarse_state is None else torch.from_numpy(coarse_state)[None].expand(s, -1, -1, -1)
+                x_ref, mask = known_latents(self.vae, grid, graphs, state)
                 z = self.latent.complete(graphs, x_ref, mask, opts.latent_steps, opts.repaint, gen)
         with timer("decode"), torch.no_grad():
-            grids = self._decode(graphs, z)
-        return grids, split
+            return self._decode(graphs, z)
 
     def _finish(self, grids: torch.Tensor, split: torch.Tensor, observed: np.ndarray, timer: _Timer,
                 notes: list[str], t0: float) -> Completion:
@@ -205,6 +209,21 @@ class CompletionPipeline:
         known = observed if labels is not None and ((observed > 0) & (observed != IGNORE)).any() else None
         grids, split = self._run(state, known, opts, timer)
         return self._finish(grids, split, observed, timer, notes, t0)
+
+    @torch.no_grad()
+    def complete_semantics(self, split_grid: np.ndarray, known_grid: np.ndarray | None = None,
+                           latent_steps: int = 10, seed: int = 0, repaint: RePaint | None = None) -> Completion:
+        """Stage 2 only, on a given structure bool [32, 32, 16] (e.g. ground-truth coarse occupancy, the paper's
+        semantic-completion protocol), anchored to the labeled voxels of known_grid uint8 [X, Y, Z] if given."""
+        split_grid = np.asarray(split_grid, dtype=bool)
+        if split_grid.shape != self.spec.coarse:
+            raise DataFormatError(f"split grid: expected {self.spec.coarse}, got {split_grid.shape}")
+        t0, timer = time.perf_counter(), _Timer(self.device)
+        opts = SamplingOptions(latent_steps=latent_steps, repaint=repaint, seed=seed)
+        split = torch.from_numpy(split_grid)[None]
+        grids = self._semantics(split, known_grid, None, opts, timer, self._generator(seed))
+        observed = known_grid if known_grid is not None else np.zeros(self.spec.grid, dtype=np.uint8)
+        return self._finish(grids, split, observed, timer, [], t0)
 
     @torch.no_grad()
     def generate(self, seed: int = 0, structure_steps: int = 10, latent_steps: int = 10,

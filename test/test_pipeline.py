@@ -112,3 +112,15 @@ def test_cli_complete_generate_extend(models, kitti_seq, tmp_path):
     assert main(["extend", str(gen), "--shift-x", "64", "--model", str(models), "--out", str(tmp_path / "x.label"),
                  "--structure-steps", "2", "--latent-steps", "2"]) == 0
     assert main(["complete", str(tmp_path / "missing.bin"), "--model", str(models), "--out", str(out)]) == 2
+
+
+def test_semantics_on_a_given_structure(pipeline, scan):
+    points, labels = scan
+    given = vz.coarse_occupancy(vz.occupancy(points, KITTI), KITTI)
+    observed = vz.semantic_grid(points, labels, KITTI)
+    result = pipeline.complete_semantics(given, observed, latent_steps=2, seed=0)
+    produced = vz.coarse_occupancy(result.grid > 0, KITTI)
+    assert not produced[~given].any()  # voxels only inside the given structure
+    assert set(result.timings_ms) == {"graph", "latent", "decode", "total"}
+    with pytest.raises(DataFormatError, match="split grid"):
+        pipeline.complete_semantics(np.zeros((4, 4, 4), dtype=bool))
