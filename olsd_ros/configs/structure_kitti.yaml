@@ -26,7 +26,7 @@ model:
   clip: 1.0
   eval: {timesteps: [50, 250, 500, 750], samples: 4, steps: 10}
 train:
-  steps: 3000
+  steps: 1200
   batch_size: 4
   lr: 0.0005
   weight_decay: 0.01
@@ -34,7 +34,7 @@ train:
   grad_clip: 1.0
   ema_decay: 0.995
   num_workers: 1
-  eval_every: 500
+  eval_every: 400
   ckpt_every: 250
   log_every: 25
   eval_batches: 4
