@@ -1,6 +1,13 @@
-"""Shared fixtures: the real SemanticKITTI sample and the real PointCloud2 message in ../shared."""
+"""Shared fixtures: the real SemanticKITTI sample and the real PointCloud2 message in ../shared.
 
+Tests run torch with one intra-op thread (also in subprocesses): on a busy 2-core machine two
+OpenMP threads per process are several times slower than one.
+"""
+
+import os
 from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import pytest
 
