@@ -29,15 +29,15 @@ model:
   clip: null
   eval: {timesteps: [50, 250, 500, 750], samples: 1, steps: 10}
 train:
-  steps: 20000
-  batch_size: 4
-  lr: 0.0002
+  steps: 800
+  batch_size: 2
+  lr: 0.0005
   weight_decay: 0.01
-  warmup_steps: 500
+  warmup_steps: 50
   grad_clip: 1.0
-  ema_decay: 0.999
-  num_workers: 2
-  eval_every: 1000
-  ckpt_every: 1000
-  log_every: 50
-  eval_batches: 8
+  ema_decay: 0.99
+  num_workers: 1
+  eval_every: 200
+  ckpt_every: 100
+  log_every: 25
+  eval_batches: 4
