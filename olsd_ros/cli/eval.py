@@ -1,0 +1,63 @@
+"""`olsd eval BAG_OR_SEQUENCE`: offline evaluation through the pipeline (no DDS) with the official metric.
+
+Writes OUT/report.json (after every frame), OUT/results/ (mcap bag of the node's output topics),
+OUT/predictions/*.npz and OUT/frame_NNNNNN.png, then prints a summary table. See olsd_ros/eval/harness.py.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from olsd_ros.eval.harness import EvalSettings
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("eval", help="score a method on a SemanticKITTI sequence or a ROS 2 bag",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("input", help="SemanticKITTI sequence folder (velodyne/, voxels/*.label) or ROS 2 bag folder")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--method", default="olsd", help="olsd (the pipeline) or scan (the voxelized input alone)")
+    p.add_argument("--model", help="model dir with vae/, structure/, latent/ (method olsd)")
+    p.add_argument("--preset", default="kitti", help="scene preset of the scan baseline (olsd: the model's)")
+    p.add_argument("--structure-steps", type=int, default=10, help="DDIM steps of stage 1")
+    p.add_argument("--latent-steps", type=int, default=10, help="DDIM steps of stage 2")
+    p.add_argument("--mask-mode", choices=("occupied", "tristate"), default="occupied")
+    p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method")
+    p.add_argument("--seed", type=int, default=0, help="sampling seed (the same for every frame)")
+    p.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
+    p.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
+    p.add_argument("--ground-truth", metavar="SEQ_DIR", help="bag input: sequence whose voxels/*.label match "
+                   "the bag's clouds by index")
+    p.add_argument("--accumulate", type=int, metavar="K", help="build ground truth from the labeled scans of "
+                   "frames i-K..i+K (for sequences without voxel labels)")
+    p.add_argument("--topic", help="bag input: the PointCloud2 topic (default: the bag's only one)")
+    p.add_argument("--odom-frame", default="odom", help="bag input with --accumulate: TF parent of the poses")
+    p.add_argument("--frames", type=int, help="evaluate at most N frames")
+    p.add_argument("--png-every", type=int, default=5, help="a BEV PNG every Nth evaluated frame (0: none)")
+    p.add_argument("--resume", action="store_true", help="continue the interrupted run in OUT")
+    p.add_argument("--overwrite", action="store_true", help="discard an earlier run in OUT")
+    p.add_argument("--quiet", action="store_true", help="no per-frame lines")
+    p.set_defaults(func=run)
+
+
+def settings(args: argparse.Namespace) -> EvalSettings:
+    """EvalSettings from parsed arguments."""
+    from olsd_ros.eval.harness import EvalSettings
+    from olsd_ros.eval.sources import SourceOptions
+
+    source = SourceOptions(args.ground_truth, args.accumulate, args.odom_frame, args.topic, args.max_range)
+    return EvalSettings(args.input, args.out, args.method, args.model, args.preset, args.structure_steps,
+                        args.latent_steps, args.mask_mode, args.use_labels, args.seed, args.max_range, args.device,
+                        args.frames, args.png_every, args.resume, args.overwrite, source)
+
+
+def run(args: argparse.Namespace) -> int:
+    from olsd_ros.eval.harness import evaluate
+    from olsd_ros.eval.report import summary_table
+
+    summary = evaluate(settings(args), progress=not args.quiet)
+    print(summary_table(summary))
+    print(f"report: {args.out}/report.json, results bag: {args.out}/results")
+    return 0 if summary["failed"] == 0 else 1  # failed frames are in the report; exit 1 flags them

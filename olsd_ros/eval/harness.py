@@ -1,0 +1,270 @@
+"""Offline evaluation (`olsd eval`): every frame of a sequence or bag through a method, scored and timed.
+
+Methods: `olsd` (the completion pipeline) and `scan` (the voxelized input as the prediction: the
+"scan alone" baseline). With point labels the scan baseline predicts their per-voxel majority; a voxel hit
+only by unlabeled points is predicted empty (it has no class). Without labels it knows occupancy only: its
+voxels are scored as one placeholder class, so only completion IoU / precision / recall mean anything,
+and mIoU and per-class IoU are reported as null. `lmscnet` is planned (a later issue).
+
+Outputs under OUT: report.json (after every frame), predictions/*.npz, results/ (mcap bag of the node's
+output topics), frame_NNNNNN.png (input | prediction | truth, every `png_every`-th evaluated frame).
+"""
+
+from __future__ import annotations
+
+import shutil
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
+from olsd_ros.eval import results
+from olsd_ros.eval.metrics import SSCConfusion
+from olsd_ros.eval.report import COMPLETED, FAILED, Report
+from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
+from olsd_ros.grid import voxelize as vz
+from olsd_ros.spec import SceneSpec, get_spec
+from olsd_ros.taxonomy import IGNORE
+
+METHODS = ("olsd", "scan")
+PLANNED_METHODS = ("lmscnet",)
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """One evaluation run; `preset` is the scene of the scan baseline (olsd takes its model's)."""
+
+    input: str
+    out: str
+    method: str = "olsd"
+    model: str | None = None
+    preset: str = "kitti"
+    structure_steps: int = 10
+    latent_steps: int = 10
+    mask_mode: str = "occupied"
+    use_labels: bool = False
+    seed: int = 0
+    max_range: float = 80.0
+    device: str = "auto"
+    frames: int | None = None
+    png_every: int = 5
+    resume: bool = False
+    overwrite: bool = False
+    source: SourceOptions = field(default_factory=SourceOptions)
+
+    @property
+    def semantic(self) -> bool:
+        """Whether the predictions carry classes (all but the label-less scan baseline)."""
+        return self.method != "scan" or self.use_labels
+
+
+@dataclass
+class Prediction:
+    """grid uint8 [X, Y, Z] learning ids (255 = occupied, class unknown), per-stage timings in ms."""
+
+    grid: np.ndarray
+    timings_ms: dict[str, float]
+    notes: list[str]
+
+
+class Predictor(Protocol):
+    spec: SceneSpec
+
+    def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction: ...
+
+
+class OlsdPredictor:
+    """The completion pipeline with the run's sampling options."""
+
+    def __init__(self, s: EvalSettings) -> None:
+        from olsd_ros.pipeline import CompletionPipeline
+
+        if s.model is None:
+            raise OlsdError("--method olsd needs --model DIR (with vae/, structure/, latent/)")
+        self.pipeline = CompletionPipeline.from_pretrained(s.model, s.device)
+        self.spec, self.s = self.pipeline.spec, s
+
+    def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction:
+        s = self.s
+        c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
+                                   max_range=s.max_range)
+        return Prediction(c.grid, c.timings_ms, c.notes)
+
+
+class ScanBaseline:
+    """The voxelized scan (within max_range) as the prediction."""
+
+    def __init__(self, s: EvalSettings) -> None:
+        self.spec, self.max_range = get_spec(s.preset), s.max_range
+
+    def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction:
+        t0 = time.perf_counter()
+        pts = vz.check_points(xyz)
+        keep = np.isfinite(pts).all(axis=1)
+        keep[keep] = np.linalg.norm(pts[keep], axis=1) <= self.max_range
+        if not keep.any():
+            raise DataFormatError(f"points: no finite point within max_range {self.max_range} m")
+        if labels is None:
+            grid = vz.occupancy(pts[keep], self.spec).astype(np.uint8) * np.uint8(IGNORE)
+        else:
+            grid = vz.semantic_grid(pts[keep], labels[keep], self.spec)
+        ms = (time.perf_counter() - t0) * 1e3
+        return Prediction(grid, {"voxelize": ms, "total": ms}, [])
+
+
+def check_method(method: str) -> None:
+    if method in PLANNED_METHODS:
+        raise OlsdError(f"--method {method} is not implemented yet (planned); choose one of {METHODS}")
+    if method not in METHODS:
+        raise OlsdError(f"unknown --method {method!r}; choose one of {METHODS}")
+
+
+def make_predictor(s: EvalSettings) -> Predictor:
+    check_method(s.method)
+    return OlsdPredictor(s) if s.method == "olsd" else ScanBaseline(s)
+
+
+def setting_of(s: EvalSettings) -> dict[str, Any]:
+    """The report's `setting`: what determines the scores (sampling options only for olsd)."""
+    olsd = s.method == "olsd"
+    return {
+        "input": str(Path(s.input).resolve()), "input_kind": input_kind(s.input), "method": s.method,
+        "model": str(Path(s.model).resolve()) if olsd and s.model else None,
+        "preset": None if olsd else s.preset,
+        "structure_steps": s.structure_steps if olsd else None, "latent_steps": s.latent_steps if olsd else None,
+        "mask_mode": s.mask_mode if olsd else None, "seed": s.seed if olsd else None,
+        "device": s.device if olsd else None, "use_labels": s.use_labels, "semantic": s.semantic,
+        "max_range": s.max_range, "frames": s.frames,
+        **{k: v for k, v in asdict(s.source).items() if k != "max_range"},
+    }
+
+
+def scored_grid(grid: np.ndarray, semantic: bool) -> np.ndarray:
+    """What the metric sees: unknown-class voxels (255) are empty for a semantic method, else a placeholder 1."""
+    return np.where(grid == IGNORE, np.uint8(0 if semantic else 1), grid)
+
+
+def _prepare_out(s: EvalSettings) -> Path:
+    out = Path(s.out)
+    report = out / "report.json"
+    if report.exists() and not (s.resume or s.overwrite):
+        raise OutputExistsError(f"{report} exists; pass --resume to continue that run or --overwrite to redo it")
+    if s.overwrite and not s.resume:
+        report.unlink(missing_ok=True)
+        for sub in ("predictions", "results"):
+            shutil.rmtree(out / sub, ignore_errors=True)
+        for png in out.glob("frame_*.png"):
+            png.unlink()
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def _timed(stream: Iterator[tuple[EvalFrame, Truth | None]]) -> Iterator[tuple[EvalFrame, Truth | None, float]]:
+    """The stream's items with the ms spent reading each (input and ground truth)."""
+    while True:
+        t0 = time.perf_counter()
+        try:
+            frame, truth = next(stream)
+        except StopIteration:
+            return
+        yield frame, truth, (time.perf_counter() - t0) * 1e3
+
+
+class Harness:
+    """Runs one evaluation: `run()` returns the summary; `on_frame(record)` is called after each new frame."""
+
+    def __init__(self, s: EvalSettings, on_frame: Callable[[dict[str, Any]], None] | None = None,
+                 progress: bool = True) -> None:
+        self.s, self.on_frame, self.progress = s, on_frame, progress
+        check_method(s.method)
+        self.out = _prepare_out(s)
+        self.predictor = make_predictor(s)
+        self.spec = self.predictor.spec
+        names, setting, path = self.spec.taxonomy.class_names, setting_of(s), self.out / "report.json"
+        resume = s.resume and path.exists()
+        self.report = Report.resume(path, setting, names) if resume else Report(path, setting, names)
+
+    def run(self) -> dict[str, Any]:
+        s, done = self.s, self.report.done()
+        stream = frames_with_truth(s.input, self.spec, s.source, s.frames)
+        try:
+            for position, (frame, truth, read_ms) in enumerate(_timed(stream)):
+                if frame.index in done:
+                    continue
+                record, confusion = self._frame(frame, truth, read_ms, position)
+                self.report.add(record, confusion)
+                self._print(record)
+                if self.on_frame is not None:
+                    self.on_frame(record)
+        finally:
+            if self.report.frames:  # also after an interruption: the bag holds the frames done so far
+                self.report.save()
+                completed = [f for f in self.report.frames if f["status"] == COMPLETED]
+                results.write_results_bag(self.out, completed, self.spec)
+        return self.report.summary()
+
+    def _labels(self, frame: EvalFrame) -> np.ndarray | None:
+        if not self.s.use_labels:
+            return None
+        if frame.labels is None:
+            raise DataFormatError("--use-labels, but the scan has no point labels")
+        return self.spec.taxonomy.to_learning(frame.labels, f"frame {frame.index} labels")
+
+    def _frame(self, frame: EvalFrame, truth: Truth | None, read_ms: float,
+               position: int) -> tuple[dict[str, Any], SSCConfusion | None]:
+        record: dict[str, Any] = {"frame": frame.index, "stamp_ns": frame.stamp_ns, "frame_id": frame.frame_id,
+                                  "status": FAILED, "reason": None, "iou": None, "miou": None, "timings": {}}
+        try:
+            labels = self._labels(frame)
+            pred = self.predictor.predict(frame.xyz, labels)
+        except (OlsdError, RuntimeError) as exc:
+            record["reason"] = f"{type(exc).__name__}: {exc}"
+            return record, None
+        timings = {"read": read_ms, **pred.timings_ms}
+        confusion = None
+        if truth is not None:
+            t0 = time.perf_counter()
+            confusion = SSCConfusion(self.spec.num_classes)
+            confusion.add(scored_grid(pred.grid, self.s.semantic), truth.target, truth.invalid)
+            scores = confusion.scores()
+            record["iou"] = scores["iou_completion"]
+            record["miou"] = scores["miou"] if self.s.semantic else None
+            timings["score"] = (time.perf_counter() - t0) * 1e3
+        t0 = time.perf_counter()
+        results.save_prediction(self.out, frame.index, pred.grid)
+        if self.s.png_every > 0 and position % self.s.png_every == 0:
+            self._png(frame, labels, pred.grid, truth)
+        timings["write"] = (time.perf_counter() - t0) * 1e3
+        record.update(status=COMPLETED, timings=timings, notes=pred.notes)
+        return record, confusion
+
+    def _png(self, frame: EvalFrame, labels: np.ndarray | None, grid: np.ndarray, truth: Truth | None) -> None:
+        from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev
+
+        tax = self.spec.taxonomy
+        panels = [("input", scan_bev(frame.xyz, self.spec, tax, labels)), (self.s.method, grid_bev(grid, tax))]
+        legend = np.unique(grid)
+        if truth is not None:
+            panels.append(("truth", grid_bev(truth.target, tax, truth.invalid)))
+            legend = np.union1d(legend, np.unique(truth.target))
+        save_panels(self.out / f"frame_{frame.index:06d}.png", panels, tax, self.spec, legend)
+
+    def _print(self, record: dict[str, Any]) -> None:
+        if not self.progress:
+            return
+        if record["status"] == FAILED:
+            print(f"frame {record['frame']:6d}: failed ({record['reason']})", flush=True)
+            return
+        score = "unscored" if record["iou"] is None else f"IoU {100 * record['iou']:.1f}" + (
+            "" if record["miou"] is None else f" mIoU {100 * record['miou']:.1f}")
+        print(f"frame {record['frame']:6d}: {score}, {record['timings']['total']:.0f} ms", flush=True)
+
+
+def evaluate(s: EvalSettings, on_frame: Callable[[dict[str, Any]], None] | None = None,
+             progress: bool = True) -> dict[str, Any]:
+    """Run the evaluation described by `s`; returns the report's summary."""
+    return Harness(s, on_frame, progress).run()

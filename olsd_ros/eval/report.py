@@ -1,0 +1,109 @@
+"""`OUT/report.json` of an evaluation run: per-frame records, the accumulated confusion matrix, the summary.
+
+The report is rewritten atomically after every frame, with the confusion matrix of the official metric
+summed over the scored frames, so an interrupted run resumes from it with every frame counted once.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from olsd_ros.data.atomic import write_text
+from olsd_ros.errors import OlsdError
+from olsd_ros.eval.metrics import SSCConfusion
+
+COMPLETED, FAILED = "completed", "failed"
+RESUME_IGNORES = ("frames",)
+"""Setting keys that may differ on --resume (a run can be extended to more frames)."""
+
+
+class Report:
+    """Frames done so far, the confusion matrix over the scored ones and the run's setting."""
+
+    def __init__(self, path: Path, setting: dict[str, Any], class_names: tuple[str, ...]) -> None:
+        self.path, self.setting, self.class_names = path, setting, class_names
+        self.frames: list[dict[str, Any]] = []
+        self.confusion = SSCConfusion(len(class_names))
+
+    @classmethod
+    def resume(cls, path: Path, setting: dict[str, Any], class_names: tuple[str, ...]) -> Report:
+        """The report at `path`, which must have been written with the same setting (but `frames`)."""
+        data = json.loads(path.read_text())
+        old = {k: v for k, v in data["summary"]["setting"].items() if k not in RESUME_IGNORES}
+        new = {k: v for k, v in setting.items() if k not in RESUME_IGNORES}
+        if old != new:
+            diff = sorted(k for k in old.keys() | new.keys() if old.get(k) != new.get(k))
+            raise OlsdError(f"{path}: --resume with a different setting ({', '.join(diff)}); "
+                            "use the same options or another --out")
+        report = cls(path, setting, class_names)
+        report.frames = data["frames"]
+        report.confusion.matrix = np.asarray(data["confusion"], dtype=np.int64)
+        return report
+
+    def done(self) -> set[int]:
+        return {f["frame"] for f in self.frames}
+
+    def add(self, record: dict[str, Any], frame_confusion: SSCConfusion | None) -> None:
+        """Record a frame (and add its confusion matrix), then rewrite the report."""
+        if frame_confusion is not None:
+            self.confusion.matrix += frame_confusion.matrix
+        self.frames.append(record)
+        self.save()
+
+    def save(self) -> None:
+        data = {"summary": self.summary(), "frames": self.frames, "confusion": self.confusion.matrix.tolist()}
+        write_text(self.path, json.dumps(data, indent=1) + "\n")
+
+    def summary(self) -> dict[str, Any]:
+        completed = [f for f in self.frames if f["status"] == COMPLETED]
+        scored = [f for f in completed if f["iou"] is not None]
+        out: dict[str, Any] = {
+            "frames": len(self.frames), "completed": len(completed), "failed": len(self.frames) - len(completed),
+            "scored": len(scored), "iou": None, "miou": None, "precision": None, "recall": None,
+            "per_class_iou": None,
+        }
+        if scored:
+            scores = self.confusion.scores(self.class_names)
+            out.update(iou=scores["iou_completion"], precision=scores["precision"], recall=scores["recall"])
+            if self.setting["semantic"]:
+                out["miou"] = scores["miou"]
+                out["per_class_iou"] = {n: scores[f"iou_{n}"] for n in self.class_names[1:]}
+        totals = [f["timings"]["total"] for f in completed]
+        out["latency_ms"] = {"median": _percentile(totals, 50), "p90": _percentile(totals, 90)}
+        stages = dict.fromkeys(s for f in completed for s in f["timings"])  # in pipeline order
+        out["stages_ms"] = {s: _percentile([f["timings"][s] for f in completed if s in f["timings"]], 50)
+                            for s in stages}
+        out["setting"] = self.setting
+        return out
+
+
+def _percentile(values: list[float], q: float) -> float | None:
+    return float(np.percentile(values, q)) if values else None
+
+
+def _fmt(value: float | None, scale: float = 100.0, unit: str = "") -> str:
+    return "-" if value is None else f"{value * scale:.1f}{unit}"
+
+
+def summary_table(summary: dict[str, Any]) -> str:
+    """A plain-text table of the summary: IoU, mIoU, per-class IoU, latency, stage medians."""
+    s = summary
+    rows = [
+        ("frames", f"{s['frames']} ({s['completed']} completed, {s['failed']} failed, {s['scored']} scored)"),
+        ("method", str(s["setting"]["method"])),
+        ("IoU (completion) %", _fmt(s["iou"])),
+        ("mIoU %", _fmt(s["miou"]) + ("" if s["setting"]["semantic"] else "  (no semantics: IoU only)")),
+        ("precision / recall %", f"{_fmt(s['precision'])} / {_fmt(s['recall'])}"),
+    ]
+    for name, value in (s["per_class_iou"] or {}).items():
+        rows.append((f"  IoU {name} %", _fmt(value)))
+    lat = s["latency_ms"]
+    rows.append(("latency ms median / p90", f"{_fmt(lat['median'], 1.0)} / {_fmt(lat['p90'], 1.0)}"))
+    for stage, value in s["stages_ms"].items():
+        rows.append((f"  {stage} ms (median)", _fmt(value, 1.0)))
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)

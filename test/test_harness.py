@@ -1,0 +1,167 @@
+"""`olsd eval`: the harness on a tiny synthetic sequence with tiny models (report, results bag, PNGs, scan
+baseline, bag input matched to ground truth, interrupt + resume), and ground truth accumulated on the real
+SemanticKITTI sample."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from tiny_models import tiny_model_dir
+
+from olsd_ros.cli import eval as eval_cli
+from olsd_ros.data.bags import read_clouds, write_kitti_bag
+from olsd_ros.data.sequence import SequenceReader
+from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
+from olsd_ros.eval.accumulate import accumulated_truth, windows
+from olsd_ros.eval.harness import EvalSettings, evaluate
+from olsd_ros.eval.results import MAP_TOPIC, MARKERS_TOPIC
+from olsd_ros.eval.sources import EvalFrame, SourceOptions
+from olsd_ros.grid.voxelize import occupancy
+from olsd_ros.spec import get_spec
+from olsd_ros.synth.writer import SynthOptions, synthesize
+
+KITTI = get_spec("kitti")
+GT_FRAMES = [0, 2]
+SUMMARY_KEYS = {"frames", "completed", "failed", "scored", "iou", "miou", "precision", "recall", "per_class_iou",
+                "latency_ms", "stages_ms", "setting"}
+
+
+@pytest.fixture(scope="module")
+def models(tmp_path_factory) -> Path:
+    torch.set_num_threads(1)
+    return tiny_model_dir(tmp_path_factory.mktemp("tiny"))
+
+
+@pytest.fixture(scope="module")
+def seq(tmp_path_factory) -> Path:
+    """4 synthetic KITTI-like frames with ground truth at frames 0 and 2."""
+    return synthesize(tmp_path_factory.mktemp("synth"), 3, 1, SynthOptions("kitti", 4, 2), progress=False)[0]
+
+
+def olsd_settings(seq: Path, models: Path, out: Path, **kw) -> EvalSettings:
+    return EvalSettings(str(seq), str(out), "olsd", str(models), structure_steps=2, latent_steps=2, png_every=1,
+                        **kw)
+
+
+def bag_messages(bag: Path) -> dict[str, list[int]]:
+    """Header stamps (ns) per topic of a bag, read with rosbags' AnyReader."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    out: dict[str, list[int]] = {}
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        for conn, _, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            header = msg.header if conn.topic == MAP_TOPIC else msg.markers[0].header
+            out.setdefault(conn.topic, []).append(header.stamp.sec * 10**9 + header.stamp.nanosec)
+    return out
+
+
+@pytest.fixture(scope="module")
+def full_run(seq, models, tmp_path_factory) -> tuple[Path, dict]:
+    out = tmp_path_factory.mktemp("full")
+    return out, evaluate(olsd_settings(seq, models, out), progress=False)
+
+
+def test_report_results_bag_and_pngs(full_run, seq):
+    out, summary = full_run
+    report = json.loads((out / "report.json").read_text())
+    assert set(report["summary"]) == SUMMARY_KEYS and report["summary"] == summary
+    assert [f["frame"] for f in report["frames"]] == GT_FRAMES
+    assert summary["frames"] == summary["completed"] == summary["scored"] == 2 and summary["failed"] == 0
+    assert 0.0 <= summary["iou"] <= 1.0 and 0.0 <= summary["miou"] <= 1.0
+    assert set(summary["per_class_iou"]) == set(KITTI.taxonomy.class_names[1:])
+    assert {"voxelize", "structure", "graph", "latent", "decode", "total", "read", "score"} <= set(
+        summary["stages_ms"])
+    assert summary["latency_ms"]["median"] <= summary["latency_ms"]["p90"]
+    for frame in report["frames"]:
+        assert frame["status"] == "completed" and frame["reason"] is None and 0.0 <= frame["iou"] <= 1.0
+    assert np.asarray(report["confusion"]).sum() > 0
+    stamps = [f["stamp_ns"] for f in report["frames"]]
+    assert bag_messages(out / "results") == {MAP_TOPIC: stamps, MARKERS_TOPIC: stamps}
+    assert all((out / f"frame_{i:06d}.png").stat().st_size > 0 for i in GT_FRAMES)
+
+
+def test_interrupted_then_resumed_run_matches_the_uninterrupted_one(full_run, seq, models, tmp_path):
+    def stop(record: dict) -> None:
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        evaluate(olsd_settings(seq, models, tmp_path), on_frame=stop, progress=False)
+    partial = json.loads((tmp_path / "report.json").read_text())
+    assert [f["frame"] for f in partial["frames"]] == [0]
+    assert len(bag_messages(tmp_path / "results")[MAP_TOPIC]) == 1  # the bag holds the frames done so far
+    with pytest.raises(OutputExistsError, match="--resume"):
+        evaluate(olsd_settings(seq, models, tmp_path), progress=False)
+    with pytest.raises(OlsdError, match="different setting.*structure_steps"):
+        evaluate(dataclasses.replace(olsd_settings(seq, models, tmp_path, resume=True), structure_steps=3),
+                 progress=False)
+    resumed = evaluate(olsd_settings(seq, models, tmp_path, resume=True), progress=False)
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert [f["frame"] for f in report["frames"]] == GT_FRAMES  # each frame exactly once
+    scores = ("frames", "completed", "failed", "scored", "iou", "miou", "precision", "recall", "per_class_iou")
+    assert {k: resumed[k] for k in scores} == {k: full_run[1][k] for k in scores}
+    assert report["confusion"] == json.loads((full_run[0] / "report.json").read_text())["confusion"]
+    assert len(bag_messages(tmp_path / "results")[MAP_TOPIC]) == 2
+
+
+def run_cli(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser()
+    eval_cli.add_parser(parser.add_subparsers())
+    args = parser.parse_args(["eval", *argv])
+    return args.func(args)
+
+
+def test_scan_baseline_with_and_without_labels(seq, kitti_seq, tmp_path, capsys):
+    assert run_cli([str(seq), "--method", "scan", "--out", str(tmp_path / "occ"), "--quiet"]) == 0
+    table = capsys.readouterr().out
+    assert "IoU (completion) %" in table and "no semantics: IoU only" in table
+    occ = json.loads((tmp_path / "occ" / "report.json").read_text())["summary"]
+    assert occ["miou"] is None and occ["per_class_iou"] is None and 0.0 < occ["iou"] <= 1.0
+    assert occ["precision"] > 0.95  # every hit voxel of the scan is occupied in the truth: frames line up
+    assert run_cli([str(seq), "--method", "scan", "--use-labels", "--out", str(tmp_path / "sem"), "--quiet"]) == 0
+    sem = json.loads((tmp_path / "sem" / "report.json").read_text())["summary"]
+    assert 0.0 < sem["miou"] <= 1.0 and sem["frames"] == 2 and sem["setting"]["model"] is None
+    assert "IoU building %" in capsys.readouterr().out
+    with pytest.raises(OlsdError, match="lmscnet is not implemented yet"):
+        run_cli([str(seq), "--method", "lmscnet", "--out", str(tmp_path / "lms")])
+    with pytest.raises(DataFormatError, match="no voxels/.*label ground truth; pass --accumulate K"):
+        run_cli([str(kitti_seq), "--method", "scan", "--out", str(tmp_path / "real")])
+
+
+def test_bag_input_matched_to_ground_truth_by_index(seq, tmp_path):
+    bag = write_kitti_bag(seq, tmp_path / "bag", progress=False)
+    from_bag = evaluate(EvalSettings(str(bag), str(tmp_path / "b"), "scan", png_every=0,
+                                     source=SourceOptions(ground_truth=str(seq))), progress=False)
+    from_seq = evaluate(EvalSettings(str(seq), str(tmp_path / "s"), "scan", png_every=0), progress=False)
+    assert from_bag["iou"] == from_seq["iou"] and from_bag["scored"] == 2
+    report = json.loads((tmp_path / "b" / "report.json").read_text())
+    stamps = [c.stamp_ns for c in read_clouds(bag)]
+    assert [(f["frame"], f["stamp_ns"]) for f in report["frames"]] == [(i, stamps[i]) for i in GT_FRAMES]
+    unscored = evaluate(EvalSettings(str(bag), str(tmp_path / "u"), "scan", png_every=0, frames=3), progress=False)
+    assert unscored["frames"] == 3 and unscored["scored"] == 0 and unscored["iou"] is None
+
+
+def test_windows_clip_at_the_ends():
+    got = [(c, w) for c, w in windows(range(5), 1)]
+    assert got == [(0, [0, 1]), (1, [0, 1, 2]), (2, [1, 2, 3]), (3, [2, 3, 4]), (4, [3, 4])]
+    assert [w for _, w in windows(range(2), 3)] == [[0, 1], [0, 1]]
+
+
+def test_accumulated_truth_on_the_real_sample_holds_the_scan(kitti_seq):
+    reader = SequenceReader(kitti_seq)
+    frames = [reader.frame(i) for i in range(2, 7)]  # frame 4 and K = 2 either side
+    scans = [EvalFrame(f.index, 0, "velodyne", f.scan[:, :3], f.labels, f.pose) for f in frames]
+    labels = [KITTI.taxonomy.to_learning(f.labels) for f in frames]
+    target, invalid = accumulated_truth(scans[2], scans, labels, KITTI)
+    own = occupancy(scans[2].xyz, KITTI)
+    assert (target[own] > 0).mean() >= 0.95
+    assert (target > 0).sum() > 1.2 * own.sum()  # the neighbours add what this scan did not see
+    assert not invalid[target > 0].any() and 0.0 < invalid.mean() < 1.0
+    assert set(np.unique(target).tolist()) - {0, 255} <= set(range(1, KITTI.num_classes))
