@@ -51,14 +51,12 @@ def evaluate_reconstruction(model: GraphVAE, grids: Iterable[torch.Tensor], devi
         total += int(occupied.sum())
         conf.add(p, target)
     scores = conf.scores(class_names)
+    present = np.nonzero(conf.matrix.sum(axis=0)[1:])[0] + 1
     out = {"voxel_accuracy": correct / max(total, 1), "iou": scores["iou_completion"], "miou": scores["miou"],
+           "miou_present_classes": float(conf.class_iou()[present].mean()) if present.size else 0.0,
+           "precision": scores["precision"], "recall": scores["recall"],
            "encode_ms": enc_ms / max(n, 1), "decode_ms": dec_ms / max(n, 1)}
     out.update({f"split_accuracy_d{d}": h[0] / max(h[1], 1) for d, h in sorted(split_hits.items())})
     out.update({k: v for k, v in scores.items() if k.startswith("iou_")})
     return out
 
-
-def present_class_miou(scores: dict[str, float], present: np.ndarray, class_names: tuple[str, ...]) -> float:
-    """mIoU over the classes present in the ground truth (the official mIoU counts absent classes as 0)."""
-    values = [scores[f"iou_{class_names[c]}"] for c in present if 0 < c < len(class_names)]
-    return float(np.mean(values)) if values else 0.0
