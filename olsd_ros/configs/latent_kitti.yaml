@@ -26,10 +26,10 @@ model:
   beta_end: 0.02
   prediction_type: epsilon
   spacing: trailing
-  clip: null
+  clip: 4.0                        # x0 clip (scaled units) while sampling: latents are unit std
   eval: {timesteps: [50, 250, 500, 750], samples: 1, steps: 10}
 train:
-  steps: 800
+  steps: 1500
   batch_size: 2
   lr: 0.0005
   weight_decay: 0.01
