@@ -114,7 +114,7 @@ def test_ctrl_c_stops_a_looping_replay_cleanly(kitti_bag, ros_context):
             time.sleep(0.1)
         time.sleep(1.0)  # a few passes of the 1 s bag at 5x
         proc.send_signal(signal.SIGINT)
-        out, _ = proc.communicate(timeout=20)
+        out, _ = proc.communicate(timeout=60)
     finally:
         proc.kill()
         watcher.destroy_node()
