@@ -24,24 +24,10 @@ from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.dataset import LatentBatch, LatentCacheDataset, collate_latents
 from olsd_ros.latent.graphs import LATENT_DEPTH
 from olsd_ros.latent.model import as_model_fn
-from olsd_ros.train.config import ConfigError, TrainConfig, resolve_device
+from olsd_ros.train.config import ConfigError, TrainConfig, checked, resolve_device, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 1, "steps": 10}
 DATA_KEYS = ("cache", "val_cache", "vae", "root", "val_root", "train_sequences", "val_sequences")
-
-
-def sequence_names(values: Any, key: str) -> list[str]:
-    """YAML sequence ids as folder names (a bare 0 or 00 in YAML is the int 0 -> '00')."""
-    if not isinstance(values, list) or not values:
-        raise ConfigError(f"latent data: {key} must be a non-empty list of sequence names")
-    return [f"{v:02d}" if isinstance(v, int) else str(v) for v in values]
-
-
-def checked(values: dict[str, Any], known: Any, where: str) -> dict[str, Any]:
-    unknown = sorted(set(values) - set(known))
-    if unknown:
-        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
-    return values
 
 
 class LatentTask:

@@ -22,7 +22,7 @@ from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.model import as_model_fn
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.config import ConfigError, TrainConfig
+from olsd_ros.train.config import ConfigError, TrainConfig, checked, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 4, "steps": 10}
 DATA_KEYS = ("root", "train_sequences", "val_sequences", "augment")
@@ -33,20 +33,6 @@ def split_signal(labels: torch.Tensor, spec: SceneSpec) -> torch.Tensor:
     occ = (labels != 0) & (labels != IGNORE)
     (cx, cy, cz), (fx, fy, fz) = spec.coarse, spec.coarse_factor
     return occ.reshape(*occ.shape[:-3], cx, fx, cy, fy, cz, fz).any(dim=(-5, -3, -1))
-
-
-def sequence_names(values: Any, key: str) -> list[str]:
-    """YAML sequence ids as folder names (a bare 0 or 00 in YAML is the int 0 -> '00')."""
-    if not isinstance(values, list) or not values:
-        raise ConfigError(f"structure data: {key} must be a non-empty list of sequence names")
-    return [f"{v:02d}" if isinstance(v, int) else str(v) for v in values]
-
-
-def checked(values: dict[str, Any], known: Any, where: str) -> dict[str, Any]:
-    unknown = sorted(set(values) - set(known))
-    if unknown:
-        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
-    return values
 
 
 class StructureTask:

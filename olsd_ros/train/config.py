@@ -92,3 +92,19 @@ def resolve_device(name: str) -> torch.device:
         return torch.device(name)
     except RuntimeError:
         raise ConfigError(f"unknown device {name!r}; use auto, cpu or cuda[:N]") from None
+
+
+def sequence_names(values: Any, key: str) -> list[str]:
+    """YAML sequence ids as folder names (a bare 0 or 00 in YAML is the int 0 -> '00')."""
+    if not isinstance(values, list) or not values:
+        raise ConfigError(f"data: {key} must be a non-empty list of sequence names")
+    return [f"{v:02d}" if isinstance(v, int) else str(v) for v in values]
+
+
+def checked(values: dict[str, Any], known: Any, where: str) -> dict[str, Any]:
+    """`values` if all its keys are `known`; ConfigError naming the unknown ones otherwise."""
+    unknown = sorted(set(values) - set(known))
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
+    return values
+
