@@ -21,7 +21,7 @@ from olsd_ros.replay import ReplayOptions, replay
 
 REPO = Path(__file__).resolve().parents[1]
 PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
-DOMAIN_ID = 101 + os.getpid() % 100
+DOMAIN_ID = 205 + os.getpid() % 25  # its own domains: test_node(_process) use 1..201
 HAS_TF2 = importlib.util.find_spec("tf2_msgs") is not None
 
 

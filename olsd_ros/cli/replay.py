@@ -27,7 +27,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import signal
+
     from olsd_ros.replay import ReplayOptions, replay
+
+    # Ctrl-C must stop the player even when the parent left SIGINT ignored or blocked (e.g. a supervisor)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
     opts = ReplayOptions(args.rate, args.topic, args.clock, args.loop, args.clock_hz, args.wait_subscribers,
                          30.0, args.delay, not args.no_progress)
