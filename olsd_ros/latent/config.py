@@ -10,7 +10,7 @@ import torch
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 from olsd_ros.latent.graphs import LATENT_DEPTH
 from olsd_ros.latent.unet import LatentUNet
-from olsd_ros.train.config import ConfigError
+from olsd_ros.train.config import ConfigError, checked
 
 
 @dataclass(frozen=True)
@@ -45,11 +45,7 @@ class LatentConfig:
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LatentConfig:
         """From a YAML mapping (a list for channels); ConfigError on unknown keys."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise ConfigError(f"latent model: unknown key(s) {unknown}; known: {sorted(known)}")
-        values = dict(values)
+        values = dict(checked(values, {f.name for f in fields(cls)}, "latent model"))
         if "channels" in values:
             values["channels"] = tuple(int(c) for c in values["channels"])
         return cls(**values)

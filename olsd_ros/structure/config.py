@@ -7,7 +7,7 @@ from typing import Any
 
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 from olsd_ros.structure.unet import StructureUNet
-from olsd_ros.train.config import ConfigError
+from olsd_ros.train.config import ConfigError, checked
 
 
 @dataclass(frozen=True)
@@ -41,11 +41,7 @@ class StructureConfig:
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> StructureConfig:
         """From a YAML mapping (lists for tuples); ConfigError on unknown keys."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise ConfigError(f"structure model: unknown key(s) {unknown}; known: {sorted(known)}")
-        values = dict(values)
+        values = dict(checked(values, {f.name for f in fields(cls)}, "structure model"))
         for key in ("channels", "coarse"):
             if key in values:
                 values[key] = tuple(int(v) for v in values[key])
