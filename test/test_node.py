@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from ros_helpers import PROFILE, ros_test_context
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
@@ -30,7 +31,7 @@ from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 
 REPO = Path(__file__).resolve().parents[1]
-PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
+
 DOMAIN_ID = 1 + os.getpid() % 100
 NAMESPACE = f"/olsd_test_{os.getpid()}"
 KITTI = get_spec("kitti")
@@ -271,20 +272,8 @@ def test_prepare_ignores_an_odd_label_field_without_use_labels_and_needs_a_frame
 @pytest.fixture(scope="module")
 def ros_context():
     """An rclpy context on a domain of our own, with the large-message Fast DDS profile."""
-    saved = {k: os.environ.get(k) for k in ("FASTRTPS_DEFAULT_PROFILES_FILE", "ROS_DOMAIN_ID")}
-    os.environ.update(FASTRTPS_DEFAULT_PROFILES_FILE=str(PROFILE), ROS_DOMAIN_ID=str(DOMAIN_ID))
-    import rclpy
-    from rclpy.context import Context
-
-    context = Context()
-    rclpy.init(context=context, domain_id=DOMAIN_ID)
-    yield context
-    rclpy.try_shutdown(context=context)
-    for key, value in saved.items():
-        if value is None:
-            os.environ.pop(key, None)
-        else:
-            os.environ[key] = value
+    with ros_test_context(DOMAIN_ID) as context:
+        yield context
 
 
 class Harness:

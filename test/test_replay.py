@@ -14,13 +14,14 @@ import time
 from pathlib import Path
 
 import pytest
+from ros_helpers import PROFILE, ros_test_context
 
 from olsd_ros.data.bags import read_clouds, write_kitti_bag
 from olsd_ros.errors import DataFormatError
 from olsd_ros.replay import ReplayOptions, replay
 
 REPO = Path(__file__).resolve().parents[1]
-PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
+
 DOMAIN_ID = 205 + os.getpid() % 25  # its own domains: test_node(_process) use 1..201
 HAS_TF2 = importlib.util.find_spec("tf2_msgs") is not None
 
@@ -32,20 +33,8 @@ def kitti_bag(kitti_seq, tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def ros_context():
-    saved = {k: os.environ.get(k) for k in ("FASTRTPS_DEFAULT_PROFILES_FILE", "ROS_DOMAIN_ID")}
-    os.environ.update(FASTRTPS_DEFAULT_PROFILES_FILE=str(PROFILE), ROS_DOMAIN_ID=str(DOMAIN_ID))
-    import rclpy
-    from rclpy.context import Context
-
-    context = Context()
-    rclpy.init(context=context, domain_id=DOMAIN_ID)
-    yield context
-    rclpy.try_shutdown(context=context)
-    for key, value in saved.items():
-        if value is None:
-            os.environ.pop(key, None)
-        else:
-            os.environ[key] = value
+    with ros_test_context(DOMAIN_ID) as context:
+        yield context
 
 
 def test_replay_publishes_every_cloud_with_its_stamp_and_the_clock(kitti_bag, ros_context):
