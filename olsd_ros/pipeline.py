@@ -82,6 +82,13 @@ def _majority(grids: torch.Tensor, num_classes: int) -> tuple[torch.Tensor, torc
     return mode.to(torch.uint8), 1.0 - votes.max(-1).values.float() / grids.shape[0]
 
 
+def keep_labels(grids: torch.Tensor, known: np.ndarray) -> torch.Tensor:
+    """grids uint8 [S, X, Y, Z] with every labeled voxel of known uint8 [X, Y, Z] (not 0 / IGNORE) set to it."""
+    k = torch.from_numpy(known).to(grids.device)
+    labeled = (k != 0) & (k != IGNORE)
+    return torch.where(labeled, k, grids)
+
+
 class CompletionPipeline:
     """Structure model + latent model + VAE of one scene spec, on one device."""
 
@@ -182,10 +189,11 @@ class CompletionPipeline:
     @torch.no_grad()
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = 10,
                  latent_steps: int = 10, mask_mode: str = "occupied", seed: int = 0, repaint: RePaint | None = None,
-                 num_samples: int = 1, max_range: float = 80.0) -> Completion:
+                 num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
-        With labels, the labeled voxels are encoded by the VAE and anchor the latents at observed nodes;
+        With labels, the labeled voxels are encoded by the VAE and anchor the latents at observed nodes, and
+        (keep_observed) the decoded grids keep the observed label at every labeled voxel of the scan;
         a scan with no point inside the volume degrades to generation (and says so in `notes`).
         """
         t0, notes = time.perf_counter(), []
@@ -208,6 +216,8 @@ class CompletionPipeline:
             return self._finish(grids, split, observed, timer, notes, t0)
         known = observed if labels is not None and ((observed > 0) & (observed != IGNORE)).any() else None
         grids, split = self._run(state, known, opts, timer)
+        if keep_observed and known is not None:
+            grids = keep_labels(grids, known)
         return self._finish(grids, split, observed, timer, notes, t0)
 
     @torch.no_grad()

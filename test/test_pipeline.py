@@ -124,3 +124,16 @@ def test_semantics_on_a_given_structure(pipeline, scan):
     assert set(result.timings_ms) == {"graph", "latent", "decode", "total"}
     with pytest.raises(DataFormatError, match="split grid"):
         pipeline.complete_semantics(np.zeros((4, 4, 4), dtype=bool))
+
+
+def test_keep_labels_restores_only_labeled_voxels():
+    from olsd_ros.pipeline import keep_labels
+
+    grids = torch.zeros(2, 4, 4, 2, dtype=torch.uint8)
+    grids[:, 0, 0, 0] = 9
+    known = np.zeros((4, 4, 2), dtype=np.uint8)
+    known[1, 1, 1], known[0, 0, 0], known[2, 2, 0] = 3, 255, 0
+    out = keep_labels(grids, known)
+    assert (out[:, 1, 1, 1] == 3).all()          # labeled: restored
+    assert (out[:, 0, 0, 0] == 9).all()          # hit without label: the prediction stays
+    assert int((out != grids).sum()) == 2        # nothing else changed

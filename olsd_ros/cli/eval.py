@@ -25,6 +25,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--latent-steps", type=int, default=10, help="DDIM steps of stage 2")
     p.add_argument("--mask-mode", choices=("occupied", "tristate"), default="occupied")
     p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method")
+    p.add_argument("--no-keep-observed", action="store_true", help="olsd with labels: do not restore the scan's "
+                   "labels in the decoded grid (the raw decoder output)")
     p.add_argument("--seed", type=int, default=0, help="sampling seed (the same for every frame)")
     p.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
     p.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
@@ -48,9 +50,11 @@ def settings(args: argparse.Namespace) -> EvalSettings:
     from olsd_ros.eval.sources import SourceOptions
 
     source = SourceOptions(args.ground_truth, args.accumulate, args.odom_frame, args.topic, args.max_range)
-    return EvalSettings(args.input, args.out, args.method, args.model, args.preset, args.structure_steps,
-                        args.latent_steps, args.mask_mode, args.use_labels, args.seed, args.max_range, args.device,
-                        args.frames, args.png_every, args.resume, args.overwrite, source)
+    return EvalSettings(args.input, args.out, method=args.method, model=args.model, preset=args.preset,
+                        structure_steps=args.structure_steps, latent_steps=args.latent_steps,
+                        mask_mode=args.mask_mode, use_labels=args.use_labels, keep_observed=not args.no_keep_observed,
+                        seed=args.seed, max_range=args.max_range, device=args.device, frames=args.frames,
+                        png_every=args.png_every, resume=args.resume, overwrite=args.overwrite, source=source)
 
 
 def run(args: argparse.Namespace) -> int:

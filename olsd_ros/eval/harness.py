@@ -47,6 +47,7 @@ class EvalSettings:
     latent_steps: int = 10
     mask_mode: str = "occupied"
     use_labels: bool = False
+    keep_observed: bool = True
     seed: int = 0
     max_range: float = 80.0
     device: str = "auto"
@@ -91,7 +92,7 @@ class OlsdPredictor:
     def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction:
         s = self.s
         c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
-                                   max_range=s.max_range)
+                                   max_range=s.max_range, keep_observed=s.keep_observed)
         return Prediction(c.grid, c.timings_ms, c.notes)
 
 
@@ -136,7 +137,8 @@ def setting_of(s: EvalSettings) -> dict[str, Any]:
         "model": str(Path(s.model).resolve()) if olsd and s.model else None,
         "preset": None if olsd else s.preset,
         "structure_steps": s.structure_steps if olsd else None, "latent_steps": s.latent_steps if olsd else None,
-        "mask_mode": s.mask_mode if olsd else None, "seed": s.seed if olsd else None,
+        "mask_mode": s.mask_mode if olsd else None, "keep_observed": s.keep_observed if olsd else None,
+        "seed": s.seed if olsd else None,
         "device": s.device if olsd else None, "use_labels": s.use_labels, "semantic": s.semantic,
         "max_range": s.max_range, "frames": s.frames,
         **{k: v for k, v in asdict(s.source).items() if k != "max_range"},

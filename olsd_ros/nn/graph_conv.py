@@ -8,23 +8,48 @@ row 0 the source j and row 1 the target i (messages flow j -> i); edge_type int6
 from __future__ import annotations
 
 import math
+import warnings
 
 import torch
 import torch.nn.functional as F
 from torch import nn
 
 NUM_EDGE_TYPES = 7
+warnings.filterwarnings("ignore", message="Sparse CSR tensor support is in beta")
+
+
+def mean_operator(edge_index: torch.Tensor, edge_type: torch.Tensor, num_nodes: int,
+                  num_edge_types: int = NUM_EDGE_TYPES, dtype: torch.dtype = torch.float32) -> torch.Tensor:
+    """Sparse CSR [N * num_edge_types, N]: row dst * T + t averages the sources of dst's edges of type t.
+
+    Built once per graph and cached on `edge_index` (keyed by the tensors' identity and in-place versions), so
+    every layer and every diffusion step over the same graph reuses it.
+    """
+    key = (id(edge_type), edge_type._version, edge_index._version, num_nodes, num_edge_types, dtype)
+    cached = getattr(edge_index, "_olsd_mean_operator", None)
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    src, dst = edge_index[0], edge_index[1]
+    slot = dst * num_edge_types + edge_type
+    rows = num_nodes * num_edge_types
+    count = torch.bincount(slot, minlength=rows)
+    order = torch.argsort(slot, stable=True)
+    crow = torch.zeros(rows + 1, dtype=torch.int64, device=slot.device)
+    torch.cumsum(count, 0, out=crow[1:])
+    values = (1.0 / count.clamp_min(1).to(dtype)).index_select(0, slot.index_select(0, order))
+    op = torch.sparse_csr_tensor(crow, src.index_select(0, order), values, (rows, num_nodes), check_invariants=False)
+    edge_index._olsd_mean_operator = (key, op)
+    return op
 
 
 def typed_mean(x: torch.Tensor, edge_index: torch.Tensor, edge_type: torch.Tensor,
                num_edge_types: int = NUM_EDGE_TYPES) -> torch.Tensor:
     """[N, num_edge_types, C]: for each target and edge type, the mean of x over those edges (0 if none)."""
     n, c = x.shape
-    src, dst = edge_index[0], edge_index[1]
-    slot = dst * num_edge_types + edge_type
-    total = x.new_zeros(n * num_edge_types, c).index_add_(0, slot, x.index_select(0, src))
-    count = torch.bincount(slot, minlength=n * num_edge_types).clamp_min_(1).to(x.dtype)
-    return (total / count[:, None]).view(n, num_edge_types, c)
+    if edge_index.shape[1] == 0:
+        return x.new_zeros(n, num_edge_types, c)
+    op = mean_operator(edge_index, edge_type, n, num_edge_types, x.dtype)
+    return (op @ x).view(n, num_edge_types, c)
 
 
 def with_node_type(x: torch.Tensor, node_type: torch.Tensor, num_node_types: int) -> torch.Tensor:
