@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import torch
 from tiny_models import tiny_model_dir
 
 from olsd_ros.cli.main import main
