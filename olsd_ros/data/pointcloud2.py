@@ -7,6 +7,7 @@ Points are returned in row-major order (row 0 first), N = height * width. Coordi
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -81,55 +82,124 @@ def _type_name(datatype: int) -> str:
     return f"{DATATYPES[datatype][0]} ({datatype})" if datatype in DATATYPES else f"unknown ({datatype})"
 
 
+UINT32_MAX = 2**32 - 1
+MAX_POINT_STEP = 2**31 - 1
+"""The largest point_step numpy can describe (its itemsize limit), in bytes."""
+
+
+def _integer(value: Any, what: str) -> int:
+    """`value` as a Python int (numpy integers too); DataFormatError for floats, None, strings."""
+    try:
+        return operator.index(value)
+    except TypeError:
+        raise DataFormatError(f"PointCloud2: {what} is {value!r}; it must be an integer") from None
+
+
+def _checked_field(f: Any, point_step: int, order: str) -> tuple[str, np.dtype, int, int]:
+    """(name, numpy dtype, offset, end byte) of one field, validated against point_step."""
+    name = f.name
+    if not isinstance(name, str) or not name:
+        raise DataFormatError(f"PointCloud2: field name {name!r} is not a non-empty string; name every field")
+    datatype = _integer(f.datatype, f"the datatype of field {name!r}")
+    count = _integer(f.count, f"the count of field {name!r}")
+    offset = _integer(f.offset, f"the offset of field {name!r}")
+    if datatype not in DATATYPES:
+        raise DataFormatError(
+            f"PointCloud2: field {name!r} has unknown datatype {datatype}; expected 1..8 (INT8..FLOAT64)"
+        )
+    if count < 1:
+        raise DataFormatError(f"PointCloud2: field {name!r} has count {count}; expected >= 1")
+    base = DATATYPES[datatype][1].newbyteorder(order)
+    end = offset + base.itemsize * count
+    if offset < 0 or end > point_step:
+        raise DataFormatError(
+            f"PointCloud2: field {name!r} ({_type_name(datatype)} x{count} at offset {offset}) "
+            f"spans bytes {offset}..{end}, beyond point_step {point_step}"
+        )
+    return name, (base if count == 1 else np.dtype((base, (count,)))), offset, end
+
+
+def _check_overlaps(spans: list[tuple[int, int, str]]) -> None:
+    """DataFormatError if two fields' byte ranges [start, end) intersect."""
+    spans = sorted(spans)
+    for (_, end, name), (start, _, other) in zip(spans, spans[1:], strict=False):
+        if start < end:
+            raise DataFormatError(
+                f"PointCloud2: fields {name!r} and {other!r} overlap (byte {start} < {end}); fix the field offsets"
+            )
+
+
 def point_dtype(fields: Sequence[Any], point_step: int, is_bigendian: bool = False) -> np.dtype:
-    """The structured dtype of one point (itemsize = point_step), validating every field."""
-    if point_step <= 0:
-        raise DataFormatError(f"PointCloud2: point_step is {point_step}; it must be > 0")
+    """The structured dtype of one point (itemsize = point_step), validating every field.
+
+    Fields must have unique non-empty names, known datatypes, count >= 1 and disjoint byte ranges inside
+    the point; DataFormatError says which rule a layout breaks.
+    """
+    point_step = _integer(point_step, "point_step")
+    if not 0 < point_step <= MAX_POINT_STEP:
+        raise DataFormatError(f"PointCloud2: point_step is {point_step}; it must be in 1..{MAX_POINT_STEP}")
     order = ">" if is_bigendian else "<"
-    names, formats, offsets = [], [], []
+    names, formats, offsets, spans = [], [], [], []
     for f in fields:
-        if f.datatype not in DATATYPES:
-            raise DataFormatError(
-                f"PointCloud2: field {f.name!r} has unknown datatype {f.datatype}; expected 1..8 (INT8..FLOAT64)"
-            )
-        if f.name in names:
-            raise DataFormatError(f"PointCloud2: field {f.name!r} appears twice; field names must be unique")
-        if f.count < 1:
-            raise DataFormatError(f"PointCloud2: field {f.name!r} has count {f.count}; expected >= 1")
-        base = DATATYPES[f.datatype][1].newbyteorder(order)
-        end = f.offset + base.itemsize * f.count
-        if f.offset < 0 or end > point_step:
-            raise DataFormatError(
-                f"PointCloud2: field {f.name!r} ({_type_name(f.datatype)} x{f.count} at offset {f.offset}) "
-                f"spans bytes {f.offset}..{end}, beyond point_step {point_step}"
-            )
-        names.append(f.name)
-        formats.append(base if f.count == 1 else (base, (f.count,)))
-        offsets.append(f.offset)
+        name, dtype, offset, end = _checked_field(f, point_step, order)
+        if name in names:
+            raise DataFormatError(f"PointCloud2: field {name!r} appears twice; field names must be unique")
+        names.append(name)
+        formats.append(dtype)
+        offsets.append(offset)
+        spans.append((offset, end, name))
+    _check_overlaps(spans)
     return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": point_step})
 
 
 def _byte_buffer(data: Any) -> np.ndarray:
-    """uint8 [B] view of `data` (bytes, memoryview, array.array('B'), uint8 ndarray or a list of ints)."""
+    """uint8 [B] view of `data` (bytes, memoryview, array.array('B'), ndarray or a list of ints 0..255)."""
     if isinstance(data, np.ndarray):
+        if data.dtype.hasobject:
+            raise DataFormatError(
+                f"PointCloud2: data is an array of {data.dtype}, not a byte buffer; pass bytes or uint8"
+            )
         return np.ascontiguousarray(data.reshape(-1)).view(np.uint8)
     try:
         return np.frombuffer(data, dtype=np.uint8)
     except TypeError:
-        return np.asarray(data, dtype=np.uint8)
+        pass
+    try:
+        values = np.asarray(data)
+    except ValueError:
+        values = None
+    if values is not None and values.size == 0 and values.ndim == 1:
+        return np.zeros(0, np.uint8)
+    if (values is None or values.ndim != 1 or values.dtype == bool or not np.issubdtype(values.dtype, np.integer)
+            or values.min() < 0 or values.max() > 255):
+        raise DataFormatError(
+            f"PointCloud2: data is a {type(data).__name__} that is not a byte buffer; expected bytes or uint8 values"
+        )
+    return values.astype(np.uint8)
+
+
+def _shape(msg: Any) -> tuple[int, int, int, int]:
+    """(height, width, point_step, row_step) of `msg`, checked for sign and row size."""
+    height, width = _integer(msg.height, "height"), _integer(msg.width, "width")
+    point_step, row_step = _integer(msg.point_step, "point_step"), _integer(msg.row_step, "row_step")
+    if not (0 <= height <= UINT32_MAX and 0 <= width <= UINT32_MAX):
+        raise DataFormatError(f"PointCloud2: height {height} and width {width} must be in 0..{UINT32_MAX} (uint32)")
+    if not 0 <= row_step <= UINT32_MAX or width * point_step > row_step:
+        raise DataFormatError(
+            f"PointCloud2: row_step {row_step} is less than width {width} x point_step {point_step} "
+            f"= {width * point_step} bytes"
+        )
+    return height, width, point_step, row_step
 
 
 def cloud_to_structured(msg: Any) -> np.ndarray:
-    """Structured [height, width] read-only view of the points of `msg` (row padding skipped, no copy)."""
+    """Structured [height, width] read-only view of the points of `msg` (row padding skipped, no copy).
+
+    DataFormatError for a bad field layout, a row_step below width x point_step, or data that is not exactly
+    height x row_step bytes.
+    """
     dtype = point_dtype(msg.fields, msg.point_step, bool(msg.is_bigendian))
-    height, width, row_step = int(msg.height), int(msg.width), int(msg.row_step)
-    if height < 0 or width < 0:
-        raise DataFormatError(f"PointCloud2: height {height} and width {width} must be >= 0")
-    if width * msg.point_step > row_step:
-        raise DataFormatError(
-            f"PointCloud2: row_step {row_step} is less than width {width} x point_step {msg.point_step} "
-            f"= {width * msg.point_step} bytes"
-        )
+    height, width, point_step, row_step = _shape(msg)
     buf = _byte_buffer(msg.data)
     if buf.size != row_step * height:
         raise DataFormatError(
@@ -138,7 +208,7 @@ def cloud_to_structured(msg: Any) -> np.ndarray:
         )
     if height * width == 0:
         return np.zeros((height, width), dtype)
-    view = np.ndarray((height, width), dtype=dtype, buffer=buf, strides=(row_step, msg.point_step))
+    view = np.ndarray((height, width), dtype=dtype, buffer=buf, strides=(row_step, point_step))
     view.flags.writeable = False
     return view
 
@@ -155,16 +225,18 @@ def _field(points: np.ndarray, name: str) -> np.ndarray:
 def cloud_to_array(msg: Any, fields: Sequence[str] = XYZ, dtype: DTypeLike = np.float32) -> np.ndarray:
     """[N, C] array of the named fields cast to `dtype` (a field with count k gives k columns)."""
     points = cloud_to_structured(msg)
-    return np.concatenate([_field(points, name).astype(dtype) for name in fields], axis=1)
-
-
-def _datatypes(msg: Any) -> dict[str, int]:
-    return {f.name: f.datatype for f in msg.fields}
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.concatenate([_field(points, name).astype(dtype) for name in fields], axis=1)
 
 
 def read_points(msg: Any) -> Points:
-    """xyz (float32/float64 fields), `intensity` (any numeric) and `label` (any integer) fields of `msg`."""
-    types = _datatypes(msg)
+    """xyz (float32/float64 fields), `intensity` (any numeric) and `label` (any integer) fields of `msg`.
+
+    Only the first value of a field with count > 1 is used. float64 coordinates beyond the float32 range
+    become +-inf (dropped by `drop_non_finite`); labels are cast to uint32 (negative ids wrap).
+    """
+    points = cloud_to_structured(msg)
+    types = {f.name: int(f.datatype) for f in msg.fields}
     for name in XYZ:
         if name not in types:
             raise DataFormatError(
@@ -178,9 +250,9 @@ def read_points(msg: Any) -> Points:
         raise DataFormatError(
             f"PointCloud2: field 'label' is {_type_name(types['label'])}; labels must be an integer type"
         )
-    points = cloud_to_structured(msg)
-    xyz = np.concatenate([_field(points, name)[:, :1] for name in XYZ], axis=1).astype(np.float32)
-    intensity = _field(points, "intensity")[:, 0].astype(np.float32) if "intensity" in types else None
+    with np.errstate(over="ignore", invalid="ignore"):  # each axis cast on its own keeps NaN payloads
+        xyz = np.concatenate([_field(points, name)[:, :1].astype(np.float32) for name in XYZ], axis=1)
+        intensity = _field(points, "intensity")[:, 0].astype(np.float32) if "intensity" in types else None
     label = _field(points, "label")[:, 0].astype(np.uint32) if "label" in types else None
     return Points(xyz, intensity, label)
 
