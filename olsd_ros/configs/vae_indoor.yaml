@@ -5,6 +5,7 @@ stage: vae
 spec: indoor
 seed: 0
 device: auto
+threads: 1                 # two runs share the 2 cores of the training machine
 out: runs/vae_indoor
 data:
   root: data/synth_indoor_train
@@ -22,12 +23,12 @@ model:
   patch_hidden: 16
   loss: {beta: 0.001, split_weight: 1.0, class_weight_power: 0.5}
 train:
-  steps: 1500
-  batch_size: 1
+  steps: 800
+  batch_size: 2
   lr: 0.002
   warmup_steps: 100
   ema_decay: 0.99
   num_workers: 1
-  eval_every: 250
-  ckpt_every: 250
+  eval_every: 200
+  ckpt_every: 100
   eval_batches: 6
