@@ -16,11 +16,28 @@ VOXEL_VERSIONS = ("1.0", "1.1")
 
 
 def check_points(points: np.ndarray, source: str = "points") -> np.ndarray:
-    """float64 [N, 3] view of the x, y, z columns of [N, >=3]; DataFormatError otherwise."""
-    points = np.asarray(points)
+    """float64 [N, 3] copy of the x, y, z columns of a real numeric [N, >=3]; DataFormatError otherwise."""
+    try:
+        points = np.asarray(points)
+    except ValueError:
+        raise DataFormatError(f"{source}: not a rectangular array; pass [N, >=3] x, y, z numbers") from None
     if points.ndim != 2 or points.shape[1] < 3:
         raise DataFormatError(f"{source}: expected [N, >=3] x, y, z, got shape {points.shape}")
+    if not (np.issubdtype(points.dtype, np.integer) or np.issubdtype(points.dtype, np.floating)):
+        raise DataFormatError(f"{source}: x, y, z must be integers or floats, got dtype {points.dtype}")
     return points[:, :3].astype(np.float64)
+
+
+def check_labels(labels: np.ndarray, n: int) -> np.ndarray:
+    """int64 [n] learning ids (integers in 0..255, one per point); DataFormatError otherwise."""
+    labels = np.asarray(labels)
+    if labels.ndim != 1 or len(labels) != n:
+        raise DataFormatError(f"labels: expected [{n}] (one per point), got shape {labels.shape}")
+    if labels.dtype == bool or not np.issubdtype(labels.dtype, np.integer):
+        raise DataFormatError(f"labels: learning ids must be integers, got dtype {labels.dtype}")
+    if n and (labels.min() < 0 or labels.max() > IGNORE):
+        raise DataFormatError(f"labels: learning ids must be in 0..{IGNORE}, got {labels.min()}..{labels.max()}")
+    return labels.astype(np.int64)
 
 
 def voxel_indices(points: np.ndarray, spec: SceneSpec, voxel_version: str = "1.1") -> tuple[np.ndarray, np.ndarray]:
@@ -32,7 +49,7 @@ def voxel_indices(points: np.ndarray, spec: SceneSpec, voxel_version: str = "1.1
     if voxel_version not in VOXEL_VERSIONS:
         raise DataFormatError(f"voxel_version must be one of {VOXEL_VERSIONS}, got {voxel_version!r}")
     xyz = check_points(points)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", over="ignore"):  # huge coordinates -> inf -> dropped below
         idx = np.floor((xyz - spec.lower) / spec.voxel_size)
     finite = np.isfinite(idx).all(axis=1)
     keep = finite.copy()
@@ -63,15 +80,12 @@ def semantic_grid(points: np.ndarray, learning_labels: np.ndarray, spec: SceneSp
                   voxel_version: str = "1.1") -> np.ndarray:
     """uint8 [X, Y, Z] learning ids: the majority label of each voxel's points (0 = empty).
 
-    Unlabeled points (id 0) do not vote; a voxel hit only by unlabeled points is IGNORE (255).
-    Ties go to the smaller id.
+    Unlabeled points (id 0) do not vote; a voxel hit only by unlabeled points is IGNORE (255), and
+    IGNORE-labelled points vote like any other id. Ties go to the smaller id. Labels: integers 0..255.
     """
-    labels = np.asarray(learning_labels)
-    if labels.ndim != 1 or len(labels) != len(points):
-        raise DataFormatError(f"labels: expected [{len(points)}] (one per point), got shape {labels.shape}")
     idx, keep = voxel_indices(points, spec, voxel_version)
+    lab = check_labels(learning_labels, len(keep))[keep]
     lin = linear_index(idx, spec.grid)
-    lab = labels[keep].astype(np.int64)
     size = int(np.prod(spec.grid))
     grid = np.zeros(size, dtype=np.uint8)
     grid[lin] = IGNORE
