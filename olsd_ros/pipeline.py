@@ -31,7 +31,7 @@ from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.checkpoint import CheckpointError
+from olsd_ros.train.checkpoint import CheckpointError, describes_weights
 from olsd_ros.train.config import resolve_device
 from olsd_ros.vae.graphs import OctreeGraphs
 from olsd_ros.vae.model import GraphVAE
@@ -97,14 +97,19 @@ class CompletionPipeline:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
 
     @classmethod
-    def from_pretrained(cls, model_dir: str | Path, device: str = "auto") -> CompletionPipeline:
-        """Load `model_dir/{vae,structure,latent}`; CheckpointError / OlsdError naming what is wrong."""
+    def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
+                        spec_name: str | None = None) -> CompletionPipeline:
+        """Load `model_dir/{vae,structure,latent}` (of the preset `spec_name` if given, e.g. "kitti");
+        CheckpointError / OlsdError naming the file and what is wrong."""
         model_dir = check_model_dir(model_dir)
         dev = resolve_device(device)
-        structure = StructureModel.from_pretrained(model_dir / "structure", dev)
-        spec = get_spec(str(structure.spec))
-        vae = load_vae(model_dir / "vae", dev, spec.name)
-        latent = LatentModel.from_pretrained(model_dir / "latent", dev, spec.name)
+        with describes_weights(model_dir / "structure"):
+            structure = StructureModel.from_pretrained(model_dir / "structure", dev, spec_name)
+            spec = get_spec(str(structure.spec))
+        with describes_weights(model_dir / "vae"):
+            vae = load_vae(model_dir / "vae", dev, spec.name)
+        with describes_weights(model_dir / "latent"):
+            latent = LatentModel.from_pretrained(model_dir / "latent", dev, spec.name)
         latent.check_vae(model_dir / "vae")
         if vae.cfg.depth_stop != 5:
             raise CheckpointError(f"{model_dir / 'vae'}: the pipeline needs a VAE with depth_stop 5 "
@@ -133,6 +138,12 @@ class CompletionPipeline:
         if not in_range.any():
             raise DataFormatError(f"points: all {len(pts)} points lie beyond max_range {max_range} m")
         return pts[in_range], (labels[in_range] if labels is not None else None)
+
+    def _checked_structure(self, split_grid: np.ndarray) -> np.ndarray:
+        split_grid = np.asarray(split_grid, dtype=bool)
+        if split_grid.shape != self.spec.coarse:
+            raise DataFormatError(f"split grid: expected {self.spec.coarse}, got {split_grid.shape}")
+        return split_grid
 
     def _generator(self, seed: int) -> torch.Generator:
         return torch.Generator(device=self.device).manual_seed(seed)
@@ -189,12 +200,15 @@ class CompletionPipeline:
     @torch.no_grad()
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = 10,
                  latent_steps: int = 10, mask_mode: str = "occupied", seed: int = 0, repaint: RePaint | None = None,
-                 num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True) -> Completion:
+                 num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True,
+                 structure: np.ndarray | None = None) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
         With labels, the labeled voxels are encoded by the VAE and anchor the latents at observed nodes, and
         (keep_observed) the decoded grids keep the observed label at every labeled voxel of the scan;
         a scan with no point inside the volume degrades to generation (and says so in `notes`).
+        structure: bool [32, 32, 16] a given coarse occupancy (e.g. the ground truth's, the paper's semantic
+        completion protocol) replaces stage 1.
         """
         t0, notes = time.perf_counter(), []
         opts = SamplingOptions(structure_steps, latent_steps, check_mode(mask_mode), repaint, seed, num_samples)
@@ -215,7 +229,11 @@ class CompletionPipeline:
             grids, split = self._run(None, None, opts, timer)
             return self._finish(grids, split, observed, timer, notes, t0)
         known = observed if labels is not None and ((observed > 0) & (observed != IGNORE)).any() else None
-        grids, split = self._run(state, known, opts, timer)
+        if structure is None:
+            grids, split = self._run(state, known, opts, timer)
+        else:
+            split = torch.from_numpy(self._checked_structure(structure))[None].expand(num_samples, -1, -1, -1)
+            grids = self._semantics(split, known, None, opts, timer, self._generator(seed))
         if keep_observed and known is not None:
             grids = keep_labels(grids, known)
         return self._finish(grids, split, observed, timer, notes, t0)
@@ -225,9 +243,7 @@ class CompletionPipeline:
                            latent_steps: int = 10, seed: int = 0, repaint: RePaint | None = None) -> Completion:
         """Stage 2 only, on a given structure bool [32, 32, 16] (e.g. ground-truth coarse occupancy, the paper's
         semantic-completion protocol), anchored to the labeled voxels of known_grid uint8 [X, Y, Z] if given."""
-        split_grid = np.asarray(split_grid, dtype=bool)
-        if split_grid.shape != self.spec.coarse:
-            raise DataFormatError(f"split grid: expected {self.spec.coarse}, got {split_grid.shape}")
+        split_grid = self._checked_structure(split_grid)
         t0, timer = time.perf_counter(), _Timer(self.device)
         opts = SamplingOptions(latent_steps=latent_steps, repaint=repaint, seed=seed)
         split = torch.from_numpy(split_grid)[None]

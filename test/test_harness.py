@@ -20,7 +20,7 @@ from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
 from olsd_ros.eval.accumulate import accumulated_truth, windows
 from olsd_ros.eval.harness import EvalSettings, evaluate
-from olsd_ros.eval.results import MAP_TOPIC, MARKERS_TOPIC
+from olsd_ros.eval.results import MAP_TOPIC, MARKERS_TOPIC, load_prediction
 from olsd_ros.eval.sources import EvalFrame, SourceOptions
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.spec import get_spec
@@ -129,7 +129,7 @@ def test_scan_baseline_with_and_without_labels(seq, kitti_seq, tmp_path, capsys)
     sem = json.loads((tmp_path / "sem" / "report.json").read_text())["summary"]
     assert 0.0 < sem["miou"] <= 1.0 and sem["frames"] == 2 and sem["setting"]["model"] is None
     assert "IoU building %" in capsys.readouterr().out
-    with pytest.raises(OlsdError, match="lmscnet is not implemented yet"):
+    with pytest.raises(OlsdError, match="--method lmscnet needs --model DIR"):
         run_cli([str(seq), "--method", "lmscnet", "--out", str(tmp_path / "lms")])
     with pytest.raises(DataFormatError, match="no voxels/.*label ground truth; pass --accumulate K"):
         run_cli([str(kitti_seq), "--method", "scan", "--out", str(tmp_path / "real")])
@@ -165,3 +165,22 @@ def test_accumulated_truth_on_the_real_sample_holds_the_scan(kitti_seq):
     assert (target > 0).sum() > 1.2 * own.sum()  # the neighbours add what this scan did not see
     assert not invalid[target > 0].any() and 0.0 < invalid.mean() < 1.0
     assert set(np.unique(target).tolist()) - {0, 255} <= set(range(1, KITTI.num_classes))
+
+
+def test_structure_truth_confines_predictions_to_the_truth_cells(seq, models, tmp_path):
+    """--structure truth: olsd skips stage 1 and the scan baseline is masked, both to the GT coarse cells."""
+    from olsd_ros.data import semantickitti as sk
+    from olsd_ros.grid.voxelize import coarse_occupancy
+
+    truth = sk.read_voxel_labels(seq / "voxels" / "000000.label", KITTI.grid)
+    cells = coarse_occupancy((truth != 0) & (truth != 255), KITTI)
+    outside = ~np.repeat(np.repeat(np.repeat(cells, 8, 0), 8, 1), 2, 2)
+    for method, extra in (("olsd", {"model": str(models), "structure_steps": 2, "latent_steps": 2}), ("scan", {})):
+        out = tmp_path / method
+        summary = evaluate(EvalSettings(str(seq), str(out), method, png_every=0, use_labels=True,
+                                        structure="truth", **extra), progress=False)
+        assert summary["completed"] == 2 and summary["setting"]["structure"] == "truth"
+        grid = load_prediction(out, 0)
+        assert grid.any() and not grid[outside].any()
+        if method == "olsd":
+            assert "structure" not in summary["stages_ms"]  # stage 1 replaced by the given structure

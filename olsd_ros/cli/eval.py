@@ -27,6 +27,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method")
     p.add_argument("--no-keep-observed", action="store_true", help="olsd with labels: do not restore the scan's "
                    "labels in the decoded grid (the raw decoder output)")
+    p.add_argument("--structure", choices=("predicted", "truth"), default="predicted",
+                   help="truth: the ground truth's coarse occupancy replaces stage 1 (olsd) or masks the prediction "
+                   "(other methods): semantics given the structure, the paper's protocol")
     p.add_argument("--seed", type=int, default=0, help="sampling seed (the same for every frame)")
     p.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
     p.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
@@ -53,6 +56,7 @@ def settings(args: argparse.Namespace) -> EvalSettings:
     return EvalSettings(args.input, args.out, method=args.method, model=args.model, preset=args.preset,
                         structure_steps=args.structure_steps, latent_steps=args.latent_steps,
                         mask_mode=args.mask_mode, use_labels=args.use_labels, keep_observed=not args.no_keep_observed,
+                        structure=args.structure,
                         seed=args.seed, max_range=args.max_range, device=args.device, frames=args.frames,
                         png_every=args.png_every, resume=args.resume, overwrite=args.overwrite, source=source)
 

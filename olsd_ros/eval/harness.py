@@ -4,7 +4,8 @@ Methods: `olsd` (the completion pipeline) and `scan` (the voxelized input as the
 "scan alone" baseline). With point labels the scan baseline predicts their per-voxel majority; a voxel hit
 only by unlabeled points is predicted empty (it has no class). Without labels it knows occupancy only: its
 voxels are scored as one placeholder class, so only completion IoU / precision / recall mean anything,
-and mIoU and per-class IoU are reported as null. `lmscnet` is planned (a later issue).
+and mIoU and per-class IoU are reported as null. `lmscnet` is the LMSCNet-style regression baseline
+(olsd_ros/lmscnet; `--model` is its model dir from `olsd train lmscnet`).
 
 Outputs under OUT: report.json (after every frame), predictions/*.npz, results/ (mcap bag of the node's
 output topics), frame_NNNNNN.png (input | prediction | truth, every `png_every`-th evaluated frame).
@@ -30,8 +31,8 @@ from olsd_ros.grid import voxelize as vz
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
-METHODS = ("olsd", "scan")
-PLANNED_METHODS = ("lmscnet",)
+METHODS = ("olsd", "scan", "lmscnet")
+PLANNED_METHODS: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,7 @@ class EvalSettings:
     mask_mode: str = "occupied"
     use_labels: bool = False
     keep_observed: bool = True
+    structure: str = "predicted"
     seed: int = 0
     max_range: float = 80.0
     device: str = "auto"
@@ -89,10 +91,10 @@ class OlsdPredictor:
         self.pipeline = CompletionPipeline.from_pretrained(s.model, s.device)
         self.spec, self.s = self.pipeline.spec, s
 
-    def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction:
+    def predict(self, xyz: np.ndarray, labels: np.ndarray | None, structure: np.ndarray | None = None) -> Prediction:
         s = self.s
         c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
-                                   max_range=s.max_range, keep_observed=s.keep_observed)
+                                   max_range=s.max_range, keep_observed=s.keep_observed, structure=structure)
         return Prediction(c.grid, c.timings_ms, c.notes)
 
 
@@ -126,23 +128,38 @@ def check_method(method: str) -> None:
 
 def make_predictor(s: EvalSettings) -> Predictor:
     check_method(s.method)
+    if s.method == "lmscnet":
+        from olsd_ros.lmscnet.predictor import LMSCNetPredictor
+
+        if s.model is None:
+            raise OlsdError("--method lmscnet needs --model DIR (an `olsd train lmscnet` model dir)")
+        return LMSCNetPredictor.from_pretrained(s.model, s.device, s.max_range)
     return OlsdPredictor(s) if s.method == "olsd" else ScanBaseline(s)
 
 
 def setting_of(s: EvalSettings) -> dict[str, Any]:
     """The report's `setting`: what determines the scores (sampling options only for olsd)."""
-    olsd = s.method == "olsd"
+    olsd, learned = s.method == "olsd", s.method != "scan"
     return {
         "input": str(Path(s.input).resolve()), "input_kind": input_kind(s.input), "method": s.method,
-        "model": str(Path(s.model).resolve()) if olsd and s.model else None,
-        "preset": None if olsd else s.preset,
+        "model": str(Path(s.model).resolve()) if learned and s.model else None,
+        "preset": None if learned else s.preset,
         "structure_steps": s.structure_steps if olsd else None, "latent_steps": s.latent_steps if olsd else None,
         "mask_mode": s.mask_mode if olsd else None, "keep_observed": s.keep_observed if olsd else None,
+        "structure": s.structure,
         "seed": s.seed if olsd else None,
-        "device": s.device if olsd else None, "use_labels": s.use_labels, "semantic": s.semantic,
+        "device": s.device if learned else None, "use_labels": s.use_labels, "semantic": s.semantic,
         "max_range": s.max_range, "frames": s.frames,
         **{k: v for k, v in asdict(s.source).items() if k != "max_range"},
     }
+
+
+def within_structure(grid: np.ndarray, structure: np.ndarray, spec: SceneSpec) -> np.ndarray:
+    """grid uint8 [X, Y, Z] emptied outside the occupied cells of structure bool [cx, cy, cz]."""
+    inside = structure
+    for axis, factor in enumerate(spec.coarse_factor):
+        inside = np.repeat(inside, factor, axis=axis)
+    return np.where(inside, grid, np.uint8(0))
 
 
 def scored_grid(grid: np.ndarray, semantic: bool) -> np.ndarray:
@@ -209,6 +226,14 @@ class Harness:
                 results.write_results_bag(self.out, completed, self.spec)
         return self.report.summary()
 
+    def _structure(self, truth: Truth | None) -> np.ndarray | None:
+        """--structure truth: the ground truth's coarse occupancy bool [cx, cy, cz] (None for predicted)."""
+        if self.s.structure == "predicted":
+            return None
+        if truth is None:
+            raise DataFormatError("--structure truth needs ground truth for every frame, this one has none")
+        return vz.coarse_occupancy((truth.target != 0) & (truth.target != IGNORE), self.spec)
+
     def _labels(self, frame: EvalFrame) -> np.ndarray | None:
         if not self.s.use_labels:
             return None
@@ -222,7 +247,13 @@ class Harness:
                                   "status": FAILED, "reason": None, "iou": None, "miou": None, "timings": {}}
         try:
             labels = self._labels(frame)
-            pred = self.predictor.predict(frame.xyz, labels)
+            structure = self._structure(truth)
+            if structure is not None and self.s.method == "olsd":
+                pred = self.predictor.predict(frame.xyz, labels, structure=structure)
+            else:
+                pred = self.predictor.predict(frame.xyz, labels)
+            if structure is not None:
+                pred.grid = within_structure(pred.grid, structure, self.spec)
         except (OlsdError, RuntimeError) as exc:
             record["reason"] = f"{type(exc).__name__}: {exc}"
             return record, None
