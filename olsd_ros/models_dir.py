@@ -27,8 +27,10 @@ def check_model_dir(model_dir: str | Path) -> Path:
     model_dir = Path(model_dir)
     missing = [s for s in STAGES if not (model_dir / s / "config.yaml").is_file()]
     if missing:
+        absent = (f" (missing {', '.join(str(model_dir / s / 'config.yaml') for s in missing)})"
+                  if model_dir.is_dir() else " (the directory does not exist)")
         raise OlsdError(
-            f"model dir {model_dir} lacks the stage(s) {', '.join(missing)} (each needs <stage>/config.yaml "
+            f"model dir {model_dir} lacks the stage(s) {', '.join(missing)}{absent} (each needs <stage>/config.yaml "
             f"and weights): train them with `olsd train <stage> --config ...` or point model_dir at trained models"
         )
     return model_dir
