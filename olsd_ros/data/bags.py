@@ -181,28 +181,105 @@ def _scan_and_labels(root: Path, frame_id: int, with_labels: bool) -> tuple[np.n
 
 
 _READ_ERRORS: tuple[type[BaseException], ...] = (
-    sqlite3.DatabaseError, struct.error, EOFError, KeyError, IndexError, UnicodeDecodeError,
+    sqlite3.DatabaseError, struct.error, EOFError, KeyError, IndexError, UnicodeDecodeError, ValueError,
+    OverflowError, AssertionError,
 )
-"""What rosbags' storage plugins raise on damaged files, besides their own ReaderError."""
+"""What rosbags' storage plugins and CDR deserializer raise on damaged files, besides their own errors."""
+
+
+def _rosbags_errors() -> tuple[type[BaseException], ...]:
+    import apsw  # rosbags' sqlite3 storage
+    from rosbags.highlevel import AnyReaderError
+    from rosbags.rosbag2 import ReaderError
+    from rosbags.serde import SerdeError
+
+    return (AnyReaderError, ReaderError, SerdeError, apsw.Error, *_READ_ERRORS)
+
+
+def _corrupt(path: Path, exc: BaseException) -> DataFormatError:
+    return DataFormatError(
+        f"{path}: unreadable, truncated or corrupt bag ({type(exc).__name__}: {exc}); re-record or re-convert it"
+        " (the `mcap recover` tool can salvage the complete chunks of a truncated .mcap)"
+    )
 
 
 @contextmanager
 def _open_bag(path: str | os.PathLike) -> Iterator[Any]:
     """An open rosbags AnyReader; rosbags and storage errors become DataFormatError naming the bag."""
-    from rosbags.highlevel import AnyReader, AnyReaderError
-    from rosbags.rosbag2 import ReaderError
+    from rosbags.highlevel import AnyReader
 
     path = Path(path)
     if not (path / "metadata.yaml").is_file():
-        raise DataFormatError(f"{path}: not a ROS 2 bag (no metadata.yaml)")
+        raise DataFormatError(f"{path}: not a ROS 2 bag (no metadata.yaml); if its .mcap or .db3 file is there, "
+                              "`ros2 bag reindex` rebuilds the metadata")
     try:
         with AnyReader([path], default_typestore=_typestore()) as reader:
             yield reader
-    except (AnyReaderError, ReaderError, *_READ_ERRORS) as exc:
-        raise DataFormatError(
-            f"{path}: unreadable, truncated or corrupt bag ({type(exc).__name__}: {exc}); re-record or re-convert it"
-            " (the `mcap recover` tool can salvage the complete chunks of a truncated .mcap)"
-        ) from None
+    except DataFormatError:
+        raise
+    except _rosbags_errors() as exc:
+        raise _corrupt(path, exc) from None
+
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+MCAP_SCHEMA, MCAP_CHANNEL, MCAP_MESSAGE, MCAP_CHUNK = 0x03, 0x04, 0x05, 0x06
+
+
+def _truncated_mcap(path: Path) -> Path | None:
+    """The .mcap file of a bag that lacks its closing magic (the recorder stopped mid-write), else None."""
+    files = sorted(path.glob("*.mcap")) if (path / "metadata.yaml").is_file() else []
+    if len(files) != 1:
+        return None
+    with open(files[0], "rb") as f:
+        head = f.read(8)
+        f.seek(max(f.seek(0, os.SEEK_END) - 8, 0))
+        tail = f.read(8)
+    return files[0] if head == MCAP_MAGIC and tail != MCAP_MAGIC else None
+
+
+def _mcap_records(buf: bytes, pos: int) -> Iterator[tuple[int, bytes]]:
+    """(opcode, content) of the complete MCAP records in `buf` from byte `pos`, chunks opened; stops at a cut."""
+    from rosbags.rosbag2.storage_mcap import decompress
+
+    while pos + 9 <= len(buf):
+        op, size = struct.unpack_from("<BQ", buf, pos)
+        content, pos = buf[pos + 9: pos + 9 + size], pos + 9 + size
+        if pos > len(buf):
+            return
+        if op != MCAP_CHUNK:
+            yield op, content
+            continue
+        _, _, raw_size, crc = struct.unpack_from("<QQQI", content, 0)
+        compression, at = _mcap_string(content, 28)
+        (packed,) = struct.unpack_from("<Q", content, at)
+        yield from _mcap_records(decompress(content[at + 8: at + 8 + packed], compression, raw_size, crc), 0)
+
+
+def _mcap_string(buf: bytes, pos: int) -> tuple[str, int]:
+    (n,) = struct.unpack_from("<I", buf, pos)
+    return buf[pos + 4: pos + 4 + n].decode(), pos + 4 + n
+
+
+def _salvaged_messages(path: Path, mcap: Path, topic: str | None) -> Iterator[tuple[str, Any]]:
+    """(topic, message) of the PointCloud2s in the complete records of a truncated .mcap, in file order.
+
+    topic None: the first PointCloud2 topic met. Raises DataFormatError at a corrupt record.
+    """
+    typestore, schemas, channels = _typestore(), {}, {}
+    try:
+        for op, content in _mcap_records(mcap.read_bytes(), len(MCAP_MAGIC)):
+            if op == MCAP_SCHEMA:
+                schemas[struct.unpack_from("<H", content)[0]] = _mcap_string(content, 2)[0]
+            elif op == MCAP_CHANNEL:
+                cid, sid = struct.unpack_from("<HH", content)
+                channels[cid] = (_mcap_string(content, 4)[0], schemas.get(sid))
+            elif op == MCAP_MESSAGE:
+                name, msgtype = channels.get(struct.unpack_from("<H", content)[0], (None, None))
+                topic = name if topic is None and msgtype == CLOUD_TYPE else topic
+                if name == topic and msgtype == CLOUD_TYPE:
+                    yield name, typestore.deserialize_cdr(content[22:], msgtype)
+    except _rosbags_errors() as exc:
+        raise _corrupt(path, exc) from None
 
 
 def _storage(path: Path) -> str:
@@ -254,23 +331,46 @@ def _cloud_topic(reader: Any, path: Path, topic: str | None) -> str:
     return topic
 
 
-def read_clouds(path: str | os.PathLike, topic: str | None = None) -> Iterator[CloudFrame]:
-    """The PointCloud2 scans of `topic` (default: the bag's only PointCloud2 topic), in bag order.
-
-    A corrupt or truncated bag yields the scans before the damage, then raises DataFormatError.
-    """
-    path = Path(path)
+def _indexed_messages(path: Path, topic: str | None) -> Iterator[tuple[str, Any]]:
+    """(topic, message) of the PointCloud2s of `topic` of an intact bag, in bag order."""
     with _open_bag(path) as reader:
         topic = _cloud_topic(reader, path, topic)
         conns = [c for c in reader.connections if c.topic == topic]
-        for index, (conn, _, raw) in enumerate(reader.messages(connections=conns)):
-            msg = reader.deserialize(raw, conn.msgtype)
-            try:
-                points = pc2.read_points(msg)
-            except DataFormatError as exc:
-                raise DataFormatError(f"{path}: {topic} message {index}: {exc}") from None
-            intensity = np.zeros(len(points), np.float32) if points.intensity is None else points.intensity
-            yield CloudFrame(_stamp_ns(msg.header), msg.header.frame_id, points.xyz, intensity, points.label)
+        for conn, _, raw in reader.messages(connections=conns):
+            yield topic, reader.deserialize(raw, conn.msgtype)
+
+
+def _frame(path: Path, topic: str, index: int, msg: Any) -> CloudFrame:
+    try:
+        points = pc2.read_points(msg)
+    except DataFormatError as exc:
+        raise DataFormatError(f"{path}: {topic} message {index}: {exc}") from None
+    intensity = np.zeros(len(points), np.float32) if points.intensity is None else points.intensity
+    return CloudFrame(_stamp_ns(msg.header), msg.header.frame_id, points.xyz, intensity, points.label)
+
+
+def read_clouds(path: str | os.PathLike, topic: str | None = None) -> Iterator[CloudFrame]:
+    """The PointCloud2 scans of `topic` (default: the bag's only PointCloud2 topic), in bag order.
+
+    Damage keeps what can be read: every scan yielded is decoded from an intact message, and at the first
+    damage a DataFormatError names the bag and the number of scans read before it. A truncated .mcap (no
+    footer: the recorder stopped mid-write) is scanned record by record, so the scans of its complete chunks
+    are yielded before that error; a damaged .db3 or index fails when opened or at the damaged message.
+    """
+    path = Path(path)
+    mcap = _truncated_mcap(path)
+    messages = _indexed_messages(path, topic) if mcap is None else _salvaged_messages(path, mcap, topic)
+    read = 0
+    try:
+        for index, (name, msg) in enumerate(messages):
+            yield _frame(path, name, index, msg)
+            read += 1
+    except DataFormatError as exc:
+        raise DataFormatError(f"{exc} [{read} scans read before the error]") from None
+    if mcap is not None:
+        raise DataFormatError(f"{path}: unreadable, truncated or corrupt bag ({mcap.name} has no footer): read the "
+                              f"{read} scans of its complete chunks, the rest is lost; re-record it or run "
+                              "`mcap recover` on it")
 
 
 @dataclass
