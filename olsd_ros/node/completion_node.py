@@ -9,7 +9,8 @@ A thin rclpy layer over the core library, in the style of octomap_server / nvblo
 - `~/reset` (std_srvs/Empty) clears the outputs, the queue and the counters.
 
 Start-up validates every parameter and loads the models, failing fast (FATAL log, exit code 1). A bad cloud
-or a pipeline error is logged and counted, never fatal. See `params.py` for the parameters.
+(reasons in `scan_input.py`) or a pipeline error is logged (each distinct message at most every 5 s) and counted
+in /diagnostics, never fatal. See `params.py` for the parameters.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from olsd_ros.models_dir import check_model_dir, default_model_dir
 from olsd_ros.node import messages
 from olsd_ros.node.params import PARAMS, Settings, descriptor, validate
 from olsd_ros.node.scan_input import Rejected, prepare
-from olsd_ros.node.stats import Snapshot, Stats
+from olsd_ros.node.stats import LogThrottle, Snapshot, Stats
 from olsd_ros.node.worker import LatestQueue, Worker
 from olsd_ros.spec import SceneSpec, get_spec
 
@@ -137,6 +138,7 @@ class CompletionNode(Node):
         self._last_frame = self.settings.frame_id
         self._last_marker_s = -np.inf
         self._summary_prev = Snapshot()
+        self._log_throttle = LogThrottle(LOG_THROTTLE_S)
         self._completed_pub = self.create_publisher(PointCloud2, "~/completed_map", LATCHED)
         self._observed_pub = self.create_publisher(PointCloud2, "~/observed", LATCHED)
         self._marker_pub = self.create_publisher(MarkerArray, "~/semantic_markers", LATCHED)
@@ -196,6 +198,8 @@ class CompletionNode(Node):
         try:
             scan = prepare(job.msg, self.spec, settings.use_labels, settings.max_range, settings.frame_id)
             read_ms = (time.perf_counter() - start) * 1e3
+            if scan.warning:
+                self._warn(scan.warning)
             completion = self.pipeline.complete(scan.points, scan.labels, structure_steps=settings.structure_steps,
                                                 latent_steps=settings.latent_steps, mask_mode=settings.mask_mode,
                                                 seed=settings.seed)
@@ -221,14 +225,22 @@ class CompletionNode(Node):
 
     def _reject(self, exc: Rejected) -> None:
         self.stats.rejected(exc.reason, str(exc))
-        self.get_logger().warning(f"cloud rejected ({exc.reason}): {exc}", throttle_duration_sec=LOG_THROTTLE_S)
+        message = f"cloud rejected ({exc.reason}): {exc}"
+        if self._log_throttle(message):
+            self.get_logger().warning(message)
+
+    def _warn(self, message: str) -> None:
+        self.stats.warned(message)
+        if self._log_throttle(message):
+            self.get_logger().warning(f"cloud accepted with a warning: {message}")
 
     def _fail(self, exc: Exception) -> None:
         if not self.context.ok():
             return  # shutting down (SIGINT): the scan in flight cannot be published any more
-        self.stats.failed(f"{type(exc).__name__}: {exc}")
-        self.get_logger().error(f"completion failed: {type(exc).__name__}: {exc}",
-                                throttle_duration_sec=LOG_THROTTLE_S)
+        message = f"{type(exc).__name__}: {exc}"
+        self.stats.failed(message)
+        if self._log_throttle(message):
+            self.get_logger().error(f"completion failed: {message}")
         self.get_logger().debug(traceback.format_exc())
 
     def _publish(self, completion: Completion, header: Header, settings: Settings, generation: int) -> bool:

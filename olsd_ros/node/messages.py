@@ -95,7 +95,8 @@ def diagnostic_array(snap: Snapshot, name: str, hardware_id: str, info: dict[str
         "scans received": snap.received, "scans processed": snap.processed, "queue drops": snap.dropped,
         "rejected": snap.rejected_total,
         **{f"rejected {reason}": count for reason, count in sorted(snap.rejected.items())},
-        "last rejection": snap.last_rejection, "pipeline errors": snap.errors, "last error": snap.last_error,
+        "last rejection": snap.last_rejection, "input warnings": snap.warnings, "last input warning": snap.last_warning,
+        "pipeline errors": snap.errors, "last error": snap.last_error,
     }
     for stage, lat in snap.latency.items():
         values[f"{stage} last ms"] = f"{lat.last_ms:.1f}"

@@ -60,7 +60,8 @@ PARAMS: tuple[ParamSpec, ...] = (
               low=0, high=MAX_SEED),
     ParamSpec("max_range", 0.0, "drop points farther than this from the sensor (m); 0 = no limit",
               low=0.0, high=1000.0),
-    ParamSpec("frame_id", "", "frame of the outputs; empty = the frame of the input cloud"),
+    ParamSpec("frame_id", "", "frame of the outputs; empty = the frame of the input cloud (a cloud naming "
+              "another frame is then relabelled, with a warning)"),
     ParamSpec("publish_markers", True, "publish ~/semantic_markers (only while someone subscribes)"),
     ParamSpec("marker_rate_hz", 1.0, "most marker arrays per second (large CUBE_LISTs are slow to build and draw)",
               low=0.0, high=100.0, low_open=True),

@@ -16,9 +16,11 @@ from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.errors import DataFormatError
 from olsd_ros.spec import SceneSpec
 
-MALFORMED, NO_FRAME, EMPTY, NON_FINITE, OUT_OF_RANGE, OUTSIDE_VOLUME, BAD_LABELS = (
-    "malformed", "no_frame", "empty", "non_finite", "out_of_range", "outside_volume", "bad_labels")
+MALFORMED, NO_FRAME, BAD_FRAME, EMPTY, NON_FINITE, OUT_OF_RANGE, OUTSIDE_VOLUME, BAD_LABELS = (
+    "malformed", "no_frame", "bad_frame", "empty", "non_finite", "out_of_range", "outside_volume", "bad_labels")
 """Rejection reasons (the keys counted in /diagnostics)."""
+SHOWN_FRAME_CHARS = 64
+"""A hostile frame id is shown cut to this length in reasons and logs."""
 
 
 class Rejected(Exception):
@@ -31,12 +33,14 @@ class Rejected(Exception):
 
 @dataclass(frozen=True)
 class ScanInput:
-    """Finite points float32 [N, 3] (sensor frame), learning ids uint8 [N] or None, the output frame."""
+    """Finite points float32 [N, 3] (sensor frame), learning ids uint8 [N] or None, the output frame, and a
+    warning about an accepted cloud ("" if none)."""
 
     points: np.ndarray
     labels: np.ndarray | None
     frame_id: str
     num_received: int
+    warning: str = ""
 
 
 def _without_field(msg: Any, name: str) -> pc2.PointCloud:
@@ -76,11 +80,38 @@ def _filter(points: pc2.Points, spec: SceneSpec, max_range: float) -> pc2.Points
     return finite
 
 
+def _shown(frame: str) -> str:
+    return repr(frame if len(frame) <= SHOWN_FRAME_CHARS else frame[:SHOWN_FRAME_CHARS] + "...")
+
+
+def _frame_problem(frame: str) -> str:
+    """Why `frame` cannot name a tf2 frame ("" if it can)."""
+    if frame.startswith("/"):
+        return "starts with '/' (tf2 frame ids cannot)"
+    if not frame.isprintable() or any(c.isspace() for c in frame):
+        return "contains whitespace or control characters"
+    return ""
+
+
+def output_frame(cloud_frame: str, frame_override: str) -> tuple[str, str]:
+    """The frame of the outputs and a warning ("" if none): the frame_id parameter when set (warning if the
+    cloud names another frame), else the cloud's own frame, which must be a usable tf2 frame id."""
+    if frame_override:
+        differs = cloud_frame and cloud_frame != frame_override
+        return frame_override, (f"header.frame_id {_shown(cloud_frame)} differs from the frame_id parameter "
+                                f"{frame_override!r}; the outputs are labelled {frame_override!r}" if differs else "")
+    if not cloud_frame:
+        raise Rejected(NO_FRAME, "header.frame_id is empty and the frame_id parameter is not set")
+    problem = _frame_problem(cloud_frame)
+    if problem:
+        raise Rejected(BAD_FRAME, f"header.frame_id {_shown(cloud_frame)} {problem}; fix the driver's frame "
+                                  "or set the frame_id parameter")
+    return cloud_frame, ""
+
+
 def prepare(msg: Any, spec: SceneSpec, use_labels: bool, max_range: float, frame_override: str = "") -> ScanInput:
     """Decode, filter and check `msg` (a PointCloud2 with a header); `Rejected` if it cannot be completed."""
-    frame_id = frame_override or msg.header.frame_id
-    if not frame_id:
-        raise Rejected(NO_FRAME, "header.frame_id is empty and the frame_id parameter is not set")
+    frame_id, warning = output_frame(msg.header.frame_id, frame_override)
     points = _filter(_decode(msg, use_labels), spec, max_range)
     labels = None
     if use_labels and points.label is not None:
@@ -88,4 +119,5 @@ def prepare(msg: Any, spec: SceneSpec, use_labels: bool, max_range: float, frame
             labels = spec.taxonomy.to_learning(points.label, source="field 'label'")
         except DataFormatError as exc:
             raise Rejected(BAD_LABELS, str(exc)) from None
-    return ScanInput(np.ascontiguousarray(points.xyz, dtype=np.float32), labels, frame_id, int(msg.width * msg.height))
+    return ScanInput(np.ascontiguousarray(points.xyz, dtype=np.float32), labels, frame_id,
+                     int(msg.width * msg.height), warning)

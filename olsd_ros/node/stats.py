@@ -1,12 +1,15 @@
-"""Thread-safe counters of the completion node: scans, rejections by reason, errors, per-stage latency.
+"""Thread-safe counters of the completion node: scans, rejections by reason, warnings, errors, per-stage
+latency; and the per-message log throttle.
 
 The worker records, the diagnostics timer and the periodic summary read `snapshot()`s.
 """
 
 from __future__ import annotations
 
+import math
 import statistics
 import threading
+import time
 from collections import Counter, deque
 from dataclasses import dataclass, field
 
@@ -36,6 +39,8 @@ class Snapshot:
     last_outcome: str = NONE
     latency: dict[str, Latency] = field(default_factory=dict)
     dropped: int = 0
+    warnings: int = 0
+    last_warning: str = ""
 
     @property
     def rejected_total(self) -> int:
@@ -58,6 +63,8 @@ class Stats:
             self._last_rejection = ""
             self._errors = 0
             self._last_error = ""
+            self._warnings = 0
+            self._last_warning = ""
             self._last_outcome = NONE
             self._latency: dict[str, deque[float]] = {}
 
@@ -70,6 +77,12 @@ class Stats:
             self._rejected[reason] += 1
             self._last_rejection = f"{reason}: {message}"
             self._last_outcome = REJECTED
+
+    def warned(self, message: str) -> None:
+        """An accepted cloud with something odd about it (e.g. its frame)."""
+        with self._lock:
+            self._warnings += 1
+            self._last_warning = message
 
     def failed(self, message: str) -> None:
         with self._lock:
@@ -89,4 +102,24 @@ class Stats:
             latency = {stage: Latency(values[-1], statistics.median(values))
                        for stage, values in self._latency.items()}
             return Snapshot(self._received, self._processed, dict(self._rejected), self._last_rejection,
-                            self._errors, self._last_error, self._last_outcome, latency, dropped)
+                            self._errors, self._last_error, self._last_outcome, latency, dropped,
+                            self._warnings, self._last_warning)
+
+
+class LogThrottle:
+    """Whether to log a message now: each distinct message at most once per `period_s` (rclpy's throttle is
+    per call site, so it would hide a different fault that follows within the period)."""
+
+    def __init__(self, period_s: float, max_keys: int = 64) -> None:
+        self._period_s = period_s
+        self._max_keys = max_keys
+        self._last: dict[str, float] = {}
+
+    def __call__(self, message: str, now: float | None = None) -> bool:
+        now = time.monotonic() if now is None else now
+        if now - self._last.get(message, -math.inf) < self._period_s:
+            return False
+        if len(self._last) >= self._max_keys:  # forget the expired entries (hostile input: unbounded messages)
+            self._last = {k: t for k, t in self._last.items() if now - t < self._period_s}
+        self._last[message] = now
+        return True
