@@ -12,7 +12,7 @@ import sys
 
 from olsd_ros.errors import OlsdError
 
-SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "completion", "eval", "replay")
+SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "completion", "eval", "replay", "bench")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -61,6 +61,12 @@ def scan_bev(points: np.ndarray, spec: SceneSpec, taxonomy: Taxonomy,
 def save_panels(path: str | os.PathLike, panels: list[tuple[str, np.ndarray]], taxonomy: Taxonomy,
                 spec: SceneSpec, legend_ids: np.ndarray | None = None) -> None:
     """Write panels side by side with titles, metric axes and a class legend to a PNG (atomically)."""
+    save_panel_grid(path, [panels], taxonomy, spec, legend_ids)
+
+
+def save_panel_grid(path: str | os.PathLike, rows: list[list[tuple[str, np.ndarray]]], taxonomy: Taxonomy,
+                    spec: SceneSpec, legend_ids: np.ndarray | None = None) -> None:
+    """Write rows of titled panels (all rows as long as the first) with one class legend to a PNG (atomically)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -71,12 +77,14 @@ def save_panels(path: str | os.PathLike, panels: list[tuple[str, np.ndarray]], t
 
     x0, y0 = spec.lower[:2]
     x1, y1 = spec.upper[:2]
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels) + 1.8, 4.8), squeeze=False)
-    for ax, (title, image) in zip(axes[0], panels, strict=True):
-        ax.imshow(image, extent=(y1, y0, x0, x1), interpolation="nearest")
-        ax.set_title(title)
-        ax.set_xlabel("y [m]")
-        ax.set_ylabel("x [m]")
+    cols = len(rows[0])
+    fig, axes = plt.subplots(len(rows), cols, figsize=(4.2 * cols + 1.8, 4.8 * len(rows)), squeeze=False)
+    for ax_row, panels in zip(axes, rows, strict=True):
+        for ax, (title, image) in zip(ax_row, panels, strict=True):
+            ax.imshow(image, extent=(y1, y0, x0, x1), interpolation="nearest")
+            ax.set_title(title)
+            ax.set_xlabel("y [m]")
+            ax.set_ylabel("x [m]")
     ids = range(1, taxonomy.num_classes) if legend_ids is None else [int(i) for i in legend_ids if 0 < i < 255]
     handles = [Patch(color=taxonomy.colors[i] / 255.0, label=taxonomy.class_names[i]) for i in ids]
     fig.legend(handles=handles, loc="center right", fontsize=7, frameon=False)

@@ -1,0 +1,143 @@
+"""The benchmark's evaluation jobs: each one `olsd eval` run in its own process, timed and memory-measured.
+
+A job is one (scene, entry, sequence) evaluation. It runs as a child process so that its peak resident memory
+(`ru_maxrss` of that child, from os.wait4) belongs to it alone; it writes OUT/jobs/<key>/report.json (the
+eval report, rewritten after every frame) and OUT/jobs/<key>/job.json (argv, exit status, wall time, peak
+memory) when it ends. A job whose job.json records the same argv is done; any other is (re)run with
+`olsd eval --resume`, which keeps the frames already scored under the same setting and refuses a different one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from olsd_ros.bench.config import BenchConfig, Scene, Setting
+from olsd_ros.data.atomic import atomic_path
+
+
+@dataclass(frozen=True)
+class Job:
+    """`key` = scene/entry/sequence; `entry` names a table row (method, input and setting)."""
+
+    key: str
+    scene: str
+    entry: str
+    input: str
+    args: tuple[str, ...]           # `olsd eval` arguments after INPUT --out DIR
+
+    def argv(self, out: Path) -> list[str]:
+        return [sys.executable, "-m", "olsd_ros.cli.main", "eval", self.input, "--out", str(out), *self.args]
+
+
+def _olsd(scene: Scene, setting: Setting, *extra: str) -> tuple[str, ...]:
+    return ("--model", scene.models, "--structure-steps", str(setting.structure_steps),
+            "--latent-steps", str(setting.latent_steps), *extra)
+
+
+def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[str, tuple[str, ...]]:
+    """Table rows of a scene -> their `olsd eval` arguments (without input / out / frames)."""
+    default, quality = cfg.settings[cfg.default], cfg.settings[cfg.quality]
+    seed = ("--seed", str(cfg.seed))
+    rows: dict[str, tuple[str, ...]] = {
+        "scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels"),
+        f"olsd {cfg.default}": (*_olsd(scene, default), *seed),
+        f"olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels"), *seed),
+        f"olsd {cfg.quality}+labels": (*_olsd(scene, quality, "--use-labels"), *seed),
+        f"gt-structure: olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels", "--structure", "truth"),
+                                                     *seed),
+        "gt-structure: scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels",
+                                      "--structure", "truth"),
+    }
+    if with_lmscnet:
+        rows["lmscnet"] = ("--method", "lmscnet", "--model", scene.lmscnet)
+        rows["gt-structure: lmscnet"] = ("--method", "lmscnet", "--model", scene.lmscnet, "--structure", "truth")
+    return rows
+
+
+def sweep_entries(cfg: BenchConfig, scene: Scene) -> dict[str, tuple[str, ...]]:
+    """The steps sweep: olsd+labels with both stages at each DDIM step count."""
+    return {f"steps {n}": (*_olsd(scene, Setting(n, n), "--use-labels"), "--seed", str(cfg.seed))
+            for n in cfg.steps_sweep}
+
+
+def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool]) -> list[Job]:
+    """Every evaluation job of the chosen scenes (and of the real sequence if its scene is chosen)."""
+    jobs = []
+    for scene in (cfg.scene(n) for n in scenes):
+        frames = () if scene.frames is None else ("--frames", str(scene.frames))
+        groups = [(scene_entries(cfg, scene, with_lmscnet[scene.name]), frames),
+                  (sweep_entries(cfg, scene), ("--frames", str(cfg.sweep_frames)))]
+        for entries, limit in groups:
+            for entry, args in entries.items():
+                for seq in scene.sequences:
+                    jobs.append(Job(f"{scene.name}/{_slug(entry)}/{seq}", scene.name, entry,
+                                    str(Path(scene.data) / "sequences" / seq), (*args, *limit)))
+    real = cfg.real
+    if real is not None and real.scene in scenes:
+        scene = cfg.scene(real.scene)
+        rows = scene_entries(cfg, scene, with_lmscnet[scene.name])
+        for entry in ("scan+labels", f"olsd {cfg.default}+labels", "lmscnet"):
+            if entry in rows:
+                jobs.append(Job(f"real/{_slug(entry)}", "real", entry, real.sequence,
+                                (*rows[entry], "--accumulate", str(real.accumulate))))
+    return jobs
+
+
+def _slug(entry: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in entry).strip("_")
+
+
+def job_dir(out: Path, job: Job) -> Path:
+    return out / "jobs" / job.key
+
+
+def is_done(out: Path, job: Job) -> bool:
+    """Whether the job ran to its end with these exact arguments (its job.json says so)."""
+    meta = job_dir(out, job) / "job.json"
+    if not meta.is_file():
+        return False
+    return json.loads(meta.read_text()).get("args") == list(job.args)
+
+
+def run_job(out: Path, job: Job, threads: int, png_every: int) -> dict[str, Any]:
+    """Run one `olsd eval` child (resuming its own partial report); return and write its job.json record.
+
+    The child's output goes to OUT/jobs/<key>/eval.log. On Ctrl-C the child (same process group) saves its
+    report and exits; the KeyboardInterrupt is re-raised once it has, and no job.json is written."""
+    d = job_dir(out, job)
+    d.mkdir(parents=True, exist_ok=True)
+    resume = ("--resume",) if (d / "report.json").exists() else ()
+    argv = [*job.argv(d), "--quiet", "--png-every", str(png_every), *resume]
+    env = {**os.environ, "OMP_NUM_THREADS": str(threads)}
+    t0 = time.perf_counter()
+    with open(d / "eval.log", "w") as log:
+        proc = subprocess.Popen(argv, env=env, stdout=log, stderr=subprocess.STDOUT)
+        try:
+            status, usage = _wait(proc.pid)
+            proc.returncode = os.waitstatus_to_exitcode(status)
+        except KeyboardInterrupt:
+            _wait(proc.pid)
+            raise
+    record = {"key": job.key, "args": list(job.args), "rc": proc.returncode,
+              "wall_s": round(time.perf_counter() - t0, 3), "max_rss_mib": round(usage.ru_maxrss / 1024, 1),
+              "log_tail": (d / "eval.log").read_text()[-1500:]}
+    with atomic_path(d / "job.json") as tmp:
+        tmp.write_text(json.dumps(record, indent=1))
+    return record
+
+
+def _wait(pid: int) -> tuple[int, Any]:
+    """(wait status, rusage) of child `pid` alone (ru_maxrss in KiB on Linux)."""
+    while True:
+        try:
+            _, status, usage = os.wait4(pid, 0)
+            return status, usage
+        except InterruptedError:
+            continue

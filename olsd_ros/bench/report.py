@@ -1,0 +1,109 @@
+"""The benchmark's results: eval reports merged per table row, written as OUT/bench.json and OUT/bench.md.
+
+A row pools the frames of its jobs (one per held-out sequence): the official metric over the summed confusion
+matrices, latency percentiles over all frames, per-stage medians, the largest peak memory of its jobs.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from olsd_ros.bench.jobs import Job, job_dir
+from olsd_ros.eval.report import Report
+from olsd_ros.spec import get_spec
+
+
+def merged_row(out: Path, jobs: list[Job]) -> dict[str, Any]:
+    """Summary of one table row from its jobs' report.json and job.json (missing or failed jobs are listed)."""
+    scene = "kitti" if jobs[0].scene == "real" else jobs[0].scene
+    names = get_spec(scene).taxonomy.class_names
+    merged, missing, rss, rcs = None, [], [], []
+    for job in jobs:
+        d = job_dir(out, job)
+        if not (d / "report.json").is_file() or not (d / "job.json").is_file():
+            missing.append(job.key)
+            continue
+        data = json.loads((d / "report.json").read_text())
+        meta = json.loads((d / "job.json").read_text())
+        rss.append(meta["max_rss_mib"])
+        rcs.append(meta["rc"])
+        if merged is None:
+            merged = Report(Path(os.devnull), data["summary"]["setting"], names)
+        merged.frames += data["frames"]
+        merged.confusion.matrix += np.asarray(data["confusion"], dtype=np.int64)
+    row = {"jobs": len(jobs), "missing_jobs": missing, "exit_codes": rcs,
+           "peak_rss_mib": max(rss) if rss else None}
+    if merged is not None:
+        summary = merged.summary()
+        summary.pop("setting")
+        row.update(summary)
+    return row
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{100 * v:.1f}"
+
+
+def _ms(v: float | None) -> str:
+    return "-" if v is None else f"{v:.0f}"
+
+
+def markdown(bench: dict[str, Any]) -> str:
+    """The Markdown tables of bench.json: per scene the main table, per-class IoU, stages; then the extras."""
+    lines = [f"# olsd bench ({bench['created']})", "", f"Machine: {bench['machine']}. Config: `{bench['config']}`.",
+             ""]
+    for scene, rows in bench["rows"].items():
+        lines += _scene_tables(scene, rows)
+    for scene, gen in bench.get("generation", {}).items():
+        lines += _generation_table(scene, gen)
+    for scene, dense in bench.get("sparse_vs_dense", {}).items():
+        lines += ["", f"## Sparse vs dense latent diffusion: {scene}", "", "```",
+                  json.dumps(dense, indent=1), "```"]
+    if bench.get("notes"):
+        lines += ["", "## Notes", ""] + [f"- {n}" for n in bench["notes"]]
+    return "\n".join(lines) + "\n"
+
+
+def _scene_tables(scene: str, rows: dict[str, dict[str, Any]]) -> list[str]:
+    lines = ["", f"## {scene}", "",
+             "| row | frames (failed) | IoU % | mIoU % | precision % | recall % | latency ms median / p90 "
+             "| peak RSS MiB |", "|---|---|---|---|---|---|---|---|"]
+    for name, r in rows.items():
+        if "frames" not in r:
+            lines.append(f"| {name} | not run ({len(r['missing_jobs'])} jobs missing) | | | | | | |")
+            continue
+        lat = r["latency_ms"]
+        lines.append(f"| {name} | {r['frames']} ({r['failed']}) | {_pct(r['iou'])} | {_pct(r['miou'])} | "
+                     f"{_pct(r['precision'])} | {_pct(r['recall'])} | {_ms(lat['median'])} / {_ms(lat['p90'])} | "
+                     f"{r['peak_rss_mib'] if r['peak_rss_mib'] is not None else '-'} |")
+    semantic = {n: r for n, r in rows.items() if r.get("per_class_iou")}
+    if semantic:
+        classes = list(next(iter(semantic.values()))["per_class_iou"])
+        lines += ["", f"Per-class IoU % ({scene})", "", "| class | " + " | ".join(semantic) + " |",
+                  "|---|" + "---|" * len(semantic)]
+        for c in classes:
+            lines.append(f"| {c} | " + " | ".join(_pct(r["per_class_iou"][c]) for r in semantic.values()) + " |")
+    staged = {n: r for n, r in rows.items() if r.get("stages_ms")}
+    if staged:
+        stages = list(dict.fromkeys(s for r in staged.values() for s in r["stages_ms"]))
+        lines += ["", f"Per-stage median ms ({scene})", "", "| row | " + " | ".join(stages) + " |",
+                  "|---|" + "---|" * len(stages)]
+        for n, r in staged.items():
+            lines.append(f"| {n} | " + " | ".join(_ms(r["stages_ms"].get(s)) for s in stages) + " |")
+    return lines
+
+
+def _generation_table(scene: str, gen: dict[str, Any]) -> list[str]:
+    lines = ["", f"## Generation: {scene}", "", "| set | MMD (RBF) | KID x 1000 (mean +- std) | n |",
+             "|---|---|---|---|"]
+    for name, g in gen.items():
+        if not isinstance(g, dict) or "mmd" not in g:
+            continue
+        lines.append(f"| {name} | {g['mmd']:.4f} | {1000 * g['kid_mean']:.2f} +- {1000 * g['kid_std']:.2f} | "
+                     f"{g.get('samples', '-')} |")
+    return lines

@@ -1,0 +1,26 @@
+# `olsd bench --config olsd_ros/configs/bench.yaml --out runs/bench`: the benchmark of docs/benchmark.md.
+# Held-out data (seed 900) was never used in training (seed 100); see models/*/README.md.
+seed: 0
+threads: 2                 # torch threads of each evaluation job: the whole 2-core machine, as the node uses it
+default: default           # the setting the node ships with (launch_configs/completion.yaml)
+quality: quality
+settings:
+  default: {structure_steps: 5, latent_steps: 5}
+  quality: {structure_steps: 20, latent_steps: 20}
+steps_sweep: [5, 10, 20, 50]   # DDIM steps of both stages
+sweep_frames: 2                # GT frames per held-out sequence in the sweep
+scenes:
+  kitti:
+    models: models/kitti
+    data: data/synth_kitti_val          # olsd synth --preset kitti --seed 900 --sequences 3 --frames 20 --gt-every 5
+    sequences: ["00", "01", "02"]
+    generation: {samples: 8, floor_root: data/synth_kitti_train, floor_sequences: ["05"], floor_count: 8}
+  indoor:
+    models: models/indoor
+    data: data/synth_indoor_val         # olsd synth --preset indoor --seed 900 --sequences 3 --frames 20 --gt-every 5
+    sequences: ["00", "01", "02"]
+    generation: {samples: 8, floor_root: data/synth_indoor_train, floor_sequences: ["11"], floor_count: 8}
+real:
+  scene: kitti
+  sequence: ../shared/data/semantickitti_mini/sequences/00   # real HDL-64E scans, no voxel GT: accumulated
+  accumulate: 2

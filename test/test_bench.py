@@ -1,0 +1,94 @@
+"""`olsd bench` on a tiny synthetic sequence with tiny models: rows merged from the eval jobs, Markdown and
+JSON written, picture grid, resume without rerunning finished jobs, refusal to mix runs, clear path errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import torch
+import yaml
+from tiny_models import tiny_model_dir
+
+from olsd_ros.bench import jobs as J
+from olsd_ros.bench.config import BenchConfigError, load_bench_config
+from olsd_ros.bench.run import benchmark
+from olsd_ros.errors import OutputExistsError
+from olsd_ros.synth.writer import SynthOptions, synthesize
+
+
+@pytest.fixture(scope="module")
+def setup(tmp_path_factory) -> tuple[Path, Path]:
+    """(bench config path, a folder) over one 3-frame synthetic kitti sequence with GT at frames 0 and 2."""
+    torch.set_num_threads(1)
+    tmp = tmp_path_factory.mktemp("bench")
+    models = tiny_model_dir(tmp / "tiny")
+    synthesize(tmp / "data", 7, 1, SynthOptions("kitti", 3, 2), progress=False)
+    cfg = {"seed": 0, "threads": 1, "default": "fast", "quality": "slow",
+           "settings": {"fast": {"structure_steps": 1, "latent_steps": 1},
+                        "slow": {"structure_steps": 2, "latent_steps": 2}},
+           "steps_sweep": [1, 3], "sweep_frames": 1,
+           "scenes": {"kitti": {"models": str(models), "data": str(tmp / "data"), "sequences": ["00"]}}}
+    path = tmp / "bench.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path, tmp
+
+
+@pytest.fixture(scope="module")
+def first_run(setup) -> tuple[Path, dict]:
+    path, tmp = setup
+    out = tmp / "out"
+    return out, benchmark(load_bench_config(path), str(path), out, ("kitti",), extras=False, progress=False)
+
+
+def test_rows_tables_and_pictures(first_run):
+    out, bench = first_run
+    rows = bench["rows"]["kitti"]
+    assert list(rows) == ["scan+labels", "olsd fast", "olsd fast+labels", "olsd slow+labels",
+                          "gt-structure: olsd fast+labels", "gt-structure: scan+labels", "steps 1", "steps 3"]
+    assert any("lmscnet baseline is skipped" in n for n in bench["notes"])  # no lmscnet/ in the tiny models
+    for name, r in rows.items():
+        assert r["exit_codes"] == [0] and not r["missing_jobs"], name
+        assert r["peak_rss_mib"] > 50  # a python + numpy child at least
+        assert r["frames"] == (1 if name.startswith("steps") else 2) and r["failed"] == 0
+        assert 0.0 <= r["iou"] <= 1.0 and 0.0 <= r["miou"] <= 1.0
+    assert rows["scan+labels"]["precision"] == pytest.approx(1.0)  # the scan's own voxels are all in its GT
+    assert "structure" in rows["olsd fast+labels"]["stages_ms"]
+    assert "structure" not in rows["gt-structure: olsd fast+labels"]["stages_ms"]
+    md = (out / "bench.md").read_text()
+    assert "| olsd slow+labels | 2 (0) |" in md and "Per-class IoU %" in md
+    assert json.loads((out / "bench.json").read_text())["rows"] == bench["rows"]
+    assert bench["pictures"]["kitti"] == str(out / "kitti_grid.png") and (out / "kitti_grid.png").stat().st_size
+
+
+def test_resume_reruns_only_unfinished_jobs_and_refuses_mixing(setup, first_run):
+    path, _ = setup
+    out, bench = first_run
+    cfg = load_bench_config(path)
+    with pytest.raises(OutputExistsError, match="--resume"):
+        benchmark(cfg, str(path), out, ("kitti",), extras=False, progress=False)
+    jobs = J.plan(cfg, ("kitti",), {"kitti": False})
+    interrupted = jobs[2]
+    (J.job_dir(out, interrupted) / "job.json").unlink()  # as if stopped before its end
+    stamps = {j.key: (J.job_dir(out, j) / "job.json").stat().st_mtime_ns for j in jobs if j != interrupted}
+    again = benchmark(cfg, str(path), out, ("kitti",), resume=True, extras=False, progress=False)
+    assert {j.key: (J.job_dir(out, j) / "job.json").stat().st_mtime_ns for j in jobs if j != interrupted} == stamps
+    assert (J.job_dir(out, interrupted) / "job.json").is_file()
+    assert again["rows"]["kitti"]["olsd fast+labels"]["iou"] == bench["rows"]["kitti"]["olsd fast+labels"]["iou"]
+
+
+def test_missing_model_or_data_is_named(setup, tmp_path):
+    path, tmp = setup
+    raw = yaml.safe_load(path.read_text())
+    raw["scenes"]["kitti"]["models"] = str(tmp / "nowhere")
+    raw["scenes"]["kitti"]["sequences"] = ["00", "09"]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(raw))
+    cfg = load_bench_config(bad)
+    with pytest.raises(BenchConfigError) as err:
+        benchmark(cfg, str(bad), tmp_path / "o", ("kitti",), extras=False, progress=False)
+    assert "nowhere/vae" in str(err.value) and "sequences/09" in str(err.value)
+    assert not (tmp_path / "o").exists()  # nothing ran
+    with pytest.raises(BenchConfigError, match="no such bench config"):
+        load_bench_config(tmp_path / "absent.yaml")
