@@ -18,38 +18,40 @@ NUM_EDGE_TYPES = 7
 warnings.filterwarnings("ignore", message="Sparse CSR tensor support is in beta")
 
 
-def mean_operator(edge_index: torch.Tensor, edge_type: torch.Tensor, num_nodes: int,
-                  num_edge_types: int = NUM_EDGE_TYPES, dtype: torch.dtype = torch.float32) -> torch.Tensor:
-    """Sparse CSR [N * num_edge_types, N]: row dst * T + t averages the sources of dst's edges of type t.
+def mean_operators(edge_index: torch.Tensor, edge_type: torch.Tensor, num_nodes: int,
+                   num_edge_types: int = NUM_EDGE_TYPES,
+                   dtype: torch.dtype = torch.float32) -> tuple[torch.Tensor, ...]:
+    """One sparse CSR [N, N] per edge type t: row i averages the sources of i's edges of type t (empty row: 0).
 
     Built once per graph and cached on `edge_index` (keyed by the tensors' identity and in-place versions), so
-    every layer and every diffusion step over the same graph reuses it.
+    every layer and every diffusion step over the same graph reuses them.
     """
     key = (id(edge_type), edge_type._version, edge_index._version, num_nodes, num_edge_types, dtype)
-    cached = getattr(edge_index, "_olsd_mean_operator", None)
+    cached = getattr(edge_index, "_olsd_mean_operators", None)
     if cached is not None and cached[0] == key:
         return cached[1]
     src, dst = edge_index[0], edge_index[1]
-    slot = dst * num_edge_types + edge_type
-    rows = num_nodes * num_edge_types
-    count = torch.bincount(slot, minlength=rows)
-    order = torch.argsort(slot, stable=True)
-    crow = torch.zeros(rows + 1, dtype=torch.int64, device=slot.device)
-    torch.cumsum(count, 0, out=crow[1:])
-    values = (1.0 / count.clamp_min(1).to(dtype)).index_select(0, slot.index_select(0, order))
-    op = torch.sparse_csr_tensor(crow, src.index_select(0, order), values, (rows, num_nodes), check_invariants=False)
-    edge_index._olsd_mean_operator = (key, op)
-    return op
+    order = torch.argsort(edge_type * num_nodes + dst, stable=True)  # by type, then target
+    src, dst, etype = src[order], dst[order], edge_type[order]
+    per_type = torch.bincount(etype, minlength=num_edge_types).tolist()
+    ops, begin = [], 0
+    for count in per_type:
+        s, d = src[begin:begin + count], dst[begin:begin + count]
+        begin += count
+        degree = torch.bincount(d, minlength=num_nodes)
+        crow = torch.zeros(num_nodes + 1, dtype=torch.int64, device=d.device)
+        torch.cumsum(degree, 0, out=crow[1:])
+        values = (1.0 / degree.clamp_min(1).to(dtype)).index_select(0, d)
+        ops.append(torch.sparse_csr_tensor(crow, s, values, (num_nodes, num_nodes), check_invariants=False))
+    edge_index._olsd_mean_operators = (key, tuple(ops))
+    return tuple(ops)
 
 
 def typed_mean(x: torch.Tensor, edge_index: torch.Tensor, edge_type: torch.Tensor,
                num_edge_types: int = NUM_EDGE_TYPES) -> torch.Tensor:
     """[N, num_edge_types, C]: for each target and edge type, the mean of x over those edges (0 if none)."""
-    n, c = x.shape
-    if edge_index.shape[1] == 0:
-        return x.new_zeros(n, num_edge_types, c)
-    op = mean_operator(edge_index, edge_type, n, num_edge_types, x.dtype)
-    return (op @ x).view(n, num_edge_types, c)
+    ops = mean_operators(edge_index, edge_type, x.shape[0], num_edge_types, x.dtype)
+    return torch.stack([op @ x for op in ops], dim=1)
 
 
 def with_node_type(x: torch.Tensor, node_type: torch.Tensor, num_node_types: int) -> torch.Tensor:
@@ -60,7 +62,8 @@ def with_node_type(x: torch.Tensor, node_type: torch.Tensor, num_node_types: int
 
 
 class GraphConv(nn.Module):
-    """Dual octree graph conv: y_i = concat_t mean_{j ->_t i} [x_j, onehot(type_j)] @ W, W [T_e*(C+T_n), out_c].
+    """Dual octree graph conv: y_i = concat_t mean_{j ->_t i} [x_j, onehot(type_j)] @ W, W [T_e*(C+T_n), out_c],
+    computed as sum_t A_t @ (h @ W_t) (or (A_t @ h) @ W_t when the output is wider): no [N, T_e*(C+T_n)] buffer.
 
     Forward: x [N, in_c], edge_index [2, E], edge_type [E], node_type [N] -> [N, out_c]. No bias (a norm follows).
     """
@@ -80,8 +83,14 @@ class GraphConv(nn.Module):
     def forward(self, x: torch.Tensor, edge_index: torch.Tensor, edge_type: torch.Tensor,
                 node_type: torch.Tensor) -> torch.Tensor:
         h = with_node_type(x, node_type, self.num_node_types)
-        agg = typed_mean(h, edge_index, edge_type, self.num_edge_types)
-        return agg.reshape(x.shape[0], -1) @ self.weight
+        ops = mean_operators(edge_index, edge_type, x.shape[0], self.num_edge_types, h.dtype)
+        weight = self.weight.view(self.num_edge_types, h.shape[1], self.out_c)
+        transform_first = self.out_c < h.shape[1]  # aggregate the narrower of input and output
+        y = None
+        for op, w in zip(ops, weight, strict=True):
+            z = op @ (h @ w) if transform_first else (op @ h) @ w
+            y = z if y is None else y + z
+        return y
 
     def extra_repr(self) -> str:
         return (f"{self.in_c}, {self.out_c}, num_edge_types={self.num_edge_types}, "
