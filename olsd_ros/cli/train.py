@@ -10,11 +10,12 @@ TASKS = {
     "vae": "olsd_ros.vae.task:VAETask",
     "structure": "olsd_ros.structure.task:StructureTask",
     "latent": "olsd_ros.latent.task:LatentTask",
+    "lmscnet": "olsd_ros.lmscnet.task:LMSCNetTask",
 }
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("train", help="train a stage (vae, structure, latent)",
+    p = subparsers.add_parser("train", help="train a stage (vae, structure, latent) or the lmscnet baseline",
                               description="Runs on CPU or CUDA; under `torchrun --nproc_per_node N` it trains "
                                           "with DDP (gloo on CPU, nccl on CUDA) without changes.")
     p.add_argument("stage", choices=sorted(TASKS), help="which model to train")

@@ -1,0 +1,138 @@
+"""An LMSCNet-style SSC network (Roldao et al. 2020): a 2D U-Net over the bird's-eye view of the input occupancy,
+with the height as channels, lifted back to 3D and classified per voxel by a small 3D head.
+
+occupancy bool [B, X, Y, Z] -> BEV [B, Z, X, Y] -> U-Net -> [B, F * Z, X, Y] -> [B, F, X, Y, Z] -> residual 3D
+convs -> logits [B, C, X, Y, Z]. The 3D head and the logits are stored channels-last (the cheap layout on CPU);
+`logits.movedim(1, -1)` is contiguous.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+
+def group_norm(channels: int, groups: int) -> nn.GroupNorm:
+    """GroupNorm with the largest group count <= `groups` that divides `channels`."""
+    return nn.GroupNorm(math.gcd(groups, channels), channels)
+
+
+class ConvBlock2d(nn.Module):
+    """(3x3 conv, GroupNorm, ReLU) x 2: [B, Cin, H, W] -> [B, Cout, H, W]."""
+
+    def __init__(self, in_channels: int, out_channels: int, groups: int) -> None:
+        super().__init__()
+        self.layers = nn.Sequential(
+            nn.Conv2d(in_channels, out_channels, 3, padding=1), group_norm(out_channels, groups), nn.ReLU(),
+            nn.Conv2d(out_channels, out_channels, 3, padding=1), group_norm(out_channels, groups), nn.ReLU())
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.layers(x)
+
+
+class Down2d(nn.Module):
+    """2x2 max-pool then a ConvBlock2d: [B, Cin, H, W] -> [B, Cout, H/2, W/2]."""
+
+    def __init__(self, in_channels: int, out_channels: int, groups: int) -> None:
+        super().__init__()
+        self.block = ConvBlock2d(in_channels, out_channels, groups)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.block(F.max_pool2d(x, 2))
+
+
+class Up2d(nn.Module):
+    """2x transposed conv, concat with the skip, ConvBlock2d: [B, Cin, H/2, W/2], [B, Cs, H, W] -> [B, Cs, H, W]."""
+
+    def __init__(self, in_channels: int, skip_channels: int, groups: int) -> None:
+        super().__init__()
+        self.up = nn.ConvTranspose2d(in_channels, skip_channels, 2, stride=2)
+        self.block = ConvBlock2d(2 * skip_channels, skip_channels, groups)
+
+    def forward(self, x: torch.Tensor, skip: torch.Tensor) -> torch.Tensor:
+        return self.block(torch.cat([self.up(x), skip], dim=1))
+
+
+class BEVUNet(nn.Module):
+    """2D U-Net: [B, Cin, X, Y] -> [B, channels[0], X, Y]; X, Y divisible by 2^(levels - 1)."""
+
+    def __init__(self, in_channels: int, channels: Sequence[int], groups: int) -> None:
+        super().__init__()
+        channels = list(channels)
+        self.inc = ConvBlock2d(in_channels, channels[0], groups)
+        self.downs = nn.ModuleList(Down2d(a, b, groups) for a, b in zip(channels[:-1], channels[1:], strict=True))
+        self.ups = nn.ModuleList(Up2d(b, a, groups) for a, b in zip(channels[:-1], channels[1:], strict=True))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        skips = [self.inc(x)]
+        for down in self.downs:
+            skips.append(down(skips[-1]))
+        h = skips.pop()
+        for up in reversed(self.ups):
+            h = up(h, skips.pop())
+        return h
+
+
+class ResConv3d(nn.Module):
+    """x + conv3x3x3(ReLU(x)) at `dilation`, channels-last: [B, F, X, Y, Z] -> [B, F, X, Y, Z]."""
+
+    def __init__(self, channels: int, dilation: int) -> None:
+        super().__init__()
+        self.conv = nn.Conv3d(channels, channels, 3, padding=dilation, dilation=dilation)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return x + self.conv(F.relu(x))
+
+
+class HeightHead3d(nn.Module):
+    """BEV features [B, Cin, X, Y] -> logits [B, C, X, Y, Z]: a 1x1 conv to F * Z channels, reshaped to
+    F features per voxel, residual 3D convs, then a per-voxel linear classifier."""
+
+    def __init__(self, in_channels: int, height: int, features: int, dilations: Sequence[int],
+                 num_classes: int) -> None:
+        super().__init__()
+        self.height, self.features = height, features
+        self.lift = nn.Conv2d(in_channels, features * height, 1)
+        self.blocks = nn.Sequential(*(ResConv3d(features, d) for d in dilations))
+        self.classifier = nn.Linear(features, num_classes)
+
+    def forward(self, bev: torch.Tensor) -> torch.Tensor:
+        b, _, x, y = bev.shape
+        h = self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
+        h = self.blocks(h.contiguous(memory_format=torch.channels_last_3d))
+        return self.classifier(F.relu(h).movedim(1, -1)).movedim(-1, 1)
+
+
+class LMSCNet(nn.Module):
+    """Occupancy [B, X, Y, Z] (bool or float) -> class logits [B, num_classes, X, Y, Z]."""
+
+    def __init__(self, height: int, num_classes: int, channels: Sequence[int] = (16, 32, 48, 64), groups: int = 8,
+                 head_channels: int = 4, head_dilations: Sequence[int] = (1, 2)) -> None:
+        super().__init__()
+        self.height, self.factor = height, 2 ** (len(channels) - 1)
+        self.unet = BEVUNet(height, channels, groups)
+        self.head = HeightHead3d(channels[0], height, head_channels, head_dilations, num_classes)
+
+    def forward(self, occupancy: torch.Tensor) -> torch.Tensor:
+        if occupancy.dim() != 4 or occupancy.shape[3] != self.height or any(s % self.factor
+                                                                              for s in occupancy.shape[1:3]):
+            raise ValueError(f"LMSCNet needs occupancy [B, X, Y, {self.height}] with X, Y divisible by "
+                             f"{self.factor}, got {tuple(occupancy.shape)}")
+        bev = occupancy.float().permute(0, 3, 1, 2)
+        return self.head(self.unet(bev))
+
+
+def ssc_loss(logits: torch.Tensor, target: torch.Tensor, weights: torch.Tensor | None = None,
+             ignore_index: int = 255) -> torch.Tensor:
+    """Class-weighted cross-entropy of logits [B, C, X, Y, Z] against target [B, X, Y, Z], skipping `ignore_index`."""
+    flat = logits.movedim(1, -1).reshape(-1, logits.shape[1])
+    return F.cross_entropy(flat, target.reshape(-1).long(), weight=weights, ignore_index=ignore_index)
+
+
+def predict_labels(logits: torch.Tensor) -> torch.Tensor:
+    """uint8 [B, X, Y, Z]: the argmax class of logits [B, C, X, Y, Z]."""
+    return logits.movedim(1, -1).argmax(-1).to(torch.uint8)
