@@ -17,8 +17,8 @@ import numpy as np
 import torch
 
 from olsd_ros.bench.dense import sparse_vs_dense
-from olsd_ros.bench.generation import generation_scores
-from olsd_ros.data.ssc_dataset import SemanticGridDataset
+from olsd_ros.bench.generation import generation_scores, held_out_scenes
+from olsd_ros.bench.report import dense_table
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import SceneSpec
@@ -28,9 +28,7 @@ from olsd_ros.taxonomy import IGNORE
 def load_scenes(where: str, spec: SceneSpec, limit: int | None = None) -> np.ndarray:
     """uint8 [N, X, Y, Z] ground-truth scenes of 'ROOT:SEQ,SEQ' (all frames, or the first `limit`)."""
     root, seqs = where.rsplit(":", 1)
-    ds = SemanticGridDataset(root, seqs.split(","), spec, augment=False)
-    n = len(ds) if limit is None else min(limit, len(ds))
-    return np.stack([ds.load(i) for i in range(n)])
+    return held_out_scenes(root, seqs.split(","), spec, limit)
 
 
 def steps_pair(text: str) -> tuple[int, int]:
@@ -49,23 +47,6 @@ def generation_table(runs: list[dict[str, Any]]) -> str:
             f = r["floor"]
             rows.append(f"| - | real floor | {f['samples']} | {f['mmd']:.4f} | {f['kid_mean']:.4f} +- "
                         f"{f['kid_std']:.4f} | - |")
-    return "\n".join(rows)
-
-
-def dense_table(r: dict[str, Any]) -> str:
-    s, d, d2 = r["sparse"], r["dense"], r["dense_2x"]
-    rows = ["| net | latent grid | rows / cells (level 0, 1) | params | step ms | peak MiB | features MiB | "
-            "latents MiB |", "| --- | --- | --- | --- | --- | --- | --- | --- |",
-            f"| sparse graph (shipped) | depth-5 graph | {s['rows']['5']['mean']:.0f}, {s['rows']['4']['mean']:.0f} | "
-            f"{s['params']} | {s['step_ms']:.0f} | {s['peak_mib']:.1f} | {s['feature_mib']:.2f} | "
-            f"{s['latent_mib']:.2f} |"]
-    for name, x in (("dense", d), ("dense 2x", d2)):
-        grid = "x".join(str(v) for v in x["grid"])
-        rows.append(f"| {name} (untrained) | {grid} | {x['cells'][0]}, {x['cells'][1]} | {d['params']} | "
-                    f"{x['step_ms']:.0f} | {x['peak_mib']:.1f} | {x['feature_mib']:.2f} | {x['latent_mib']:.2f} |")
-    if "sparse_rows_d6" in d2:
-        rows.append(f"\nsparse depth-6 graph rows (no net runs there): {d2['sparse_rows_d6']['mean']:.0f} mean "
-                    f"({d2['sparse_latent_mib_d6']:.2f} MiB of latents) vs {d2['cells'][0]} dense cells")
     return "\n".join(rows)
 
 

@@ -29,7 +29,8 @@ def setup(tmp_path_factory) -> tuple[Path, Path]:
            "settings": {"fast": {"structure_steps": 1, "latent_steps": 1},
                         "slow": {"structure_steps": 2, "latent_steps": 2}},
            "steps_sweep": [1, 3], "sweep_frames": 1,
-           "scenes": {"kitti": {"models": str(models), "data": str(tmp / "data"), "sequences": ["00"]}}}
+           "scenes": {"kitti": {"models": str(models), "data": str(tmp / "data"), "sequences": ["00"],
+                                "generation": {"samples": 2}}}}
     path = tmp / "bench.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path, tmp
@@ -92,3 +93,22 @@ def test_missing_model_or_data_is_named(setup, tmp_path):
     assert not (tmp_path / "o").exists()  # nothing ran
     with pytest.raises(BenchConfigError, match="no such bench config"):
         load_bench_config(tmp_path / "absent.yaml")
+
+
+def test_extras_measured_once_and_tabulated(setup, first_run):
+    """Generation MMD / KID and sparse-vs-dense run in-process after the jobs, cached in OUT/extras."""
+    path, _ = setup
+    out, _ = first_run
+    cfg = load_bench_config(path)
+    bench = benchmark(cfg, str(path), out, ("kitti",), resume=True, progress=False)
+    gen = bench["generation"]["kitti"]["olsd fast"]
+    assert gen["samples"] == 2 and gen["references"] == 2 and gen["mmd"] == gen["mmd"]  # finite, not NaN
+    dense = bench["sparse_vs_dense"]["kitti"]
+    assert dense["scenes"] == 2 and dense["dense"]["cells"][0] == 32 * 32 * 16
+    assert dense["sparse"]["rows"]["5"]["mean"] < 32 * 32 * 16  # the graph holds fewer rows than dense cells
+    cached = out / "extras" / "kitti_generation.json"
+    stamp = cached.stat().st_mtime_ns
+    benchmark(cfg, str(path), out, ("kitti",), resume=True, progress=False)
+    assert cached.stat().st_mtime_ns == stamp
+    md = (out / "bench.md").read_text()
+    assert "## Generation: kitti" in md and "| olsd fast |" in md and "dense (untrained)" in md

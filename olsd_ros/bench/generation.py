@@ -158,3 +158,13 @@ def generation_scores(pipeline: CompletionPipeline, reference: np.ndarray, sampl
     return {**score_scenes(pipeline.vae, grids, reference, floor, kid_subsets, seed),
             "ms_per_scene": stage_ms["total"], "stage_ms": stage_ms, "structure_steps": structure_steps,
             "latent_steps": latent_steps}
+
+
+def held_out_scenes(root: str, sequences: list[str] | tuple[str, ...], spec: Any,
+                    limit: int | None = None) -> np.ndarray:
+    """uint8 [N, X, Y, Z] learning-id ground-truth scenes of ROOT/sequences/SEQ/voxels (the first `limit`)."""
+    from olsd_ros.data.ssc_dataset import SemanticGridDataset
+
+    ds = SemanticGridDataset(root, list(sequences), spec, augment=False)
+    n = len(ds) if limit is None else min(limit, len(ds))
+    return np.stack([ds.load(i) for i in range(n)])

@@ -61,9 +61,10 @@ def markdown(bench: dict[str, Any]) -> str:
         lines += _scene_tables(scene, rows)
     for scene, gen in bench.get("generation", {}).items():
         lines += _generation_table(scene, gen)
-    for scene, dense in bench.get("sparse_vs_dense", {}).items():
-        lines += ["", f"## Sparse vs dense latent diffusion: {scene}", "", "```",
-                  json.dumps(dense, indent=1), "```"]
+    for scene, d in bench.get("sparse_vs_dense", {}).items():
+        lines += ["", f"## Sparse vs dense latent diffusion, one denoising step: {scene}", "",
+                  f"{d['scenes']} held-out structures, {d['device']}, {d['threads']} thread(s), memory: "
+                  f"{d['memory_method']}; {d['note']}.", "", dense_table(d)]
     if bench.get("notes"):
         lines += ["", "## Notes", ""] + [f"- {n}" for n in bench["notes"]]
     return "\n".join(lines) + "\n"
@@ -99,11 +100,29 @@ def _scene_tables(scene: str, rows: dict[str, dict[str, Any]]) -> list[str]:
 
 
 def _generation_table(scene: str, gen: dict[str, Any]) -> list[str]:
-    lines = ["", f"## Generation: {scene}", "", "| set | MMD (RBF) | KID x 1000 (mean +- std) | n |",
-             "|---|---|---|---|"]
+    lines = ["", f"## Generation: {scene}", "", f"Feature: {gen.get('feature', '-')}.", "",
+             "| set | MMD^2 (RBF) | KID (mean +- std) | scenes | ms / scene |", "|---|---|---|---|---|"]
     for name, g in gen.items():
-        if not isinstance(g, dict) or "mmd" not in g:
-            continue
-        lines.append(f"| {name} | {g['mmd']:.4f} | {1000 * g['kid_mean']:.2f} +- {1000 * g['kid_std']:.2f} | "
-                     f"{g.get('samples', '-')} |")
+        if isinstance(g, dict) and "mmd" in g:
+            lines.append(f"| {name} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {g['kid_std']:.4f} | "
+                         f"{g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")
+    lines += [""] + [f"- {name}: {g}" for name, g in gen.items() if isinstance(g, str) and name != "feature"]
     return lines
+
+
+def dense_table(r: dict[str, Any]) -> str:
+    """Markdown table of a `sparse_vs_dense` result."""
+    s, d, d2 = r["sparse"], r["dense"], r["dense_2x"]
+    rows = ["| net | latent grid | rows / cells (level 0, 1) | params | step ms | peak MiB | features MiB | "
+            "latents MiB |", "| --- | --- | --- | --- | --- | --- | --- | --- |",
+            f"| sparse graph (shipped) | depth-5 graph | {s['rows']['5']['mean']:.0f}, {s['rows']['4']['mean']:.0f} | "
+            f"{s['params']} | {s['step_ms']:.0f} | {s['peak_mib']:.1f} | {s['feature_mib']:.2f} | "
+            f"{s['latent_mib']:.2f} |"]
+    for name, x in (("dense", d), ("dense 2x", d2)):
+        grid = "x".join(str(v) for v in x["grid"])
+        rows.append(f"| {name} (untrained) | {grid} | {x['cells'][0]}, {x['cells'][1]} | {d['params']} | "
+                    f"{x['step_ms']:.0f} | {x['peak_mib']:.1f} | {x['feature_mib']:.2f} | {x['latent_mib']:.2f} |")
+    if "sparse_rows_d6" in d2:
+        rows.append(f"\nsparse depth-6 graph rows (no net runs there): {d2['sparse_rows_d6']['mean']:.0f} mean "
+                    f"({d2['sparse_latent_mib_d6']:.2f} MiB of latents) vs {d2['cells'][0]} dense cells")
+    return "\n".join(rows)

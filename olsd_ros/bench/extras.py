@@ -1,0 +1,49 @@
+"""The benchmark's in-process measurements: generation MMD / KID and the sparse-vs-dense denoising step.
+
+Both use the scene's shipped pipeline at the config's default setting, on the config's threads.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch
+
+from olsd_ros.bench.config import BenchConfig
+from olsd_ros.bench.dense import sparse_vs_dense as measure_sparse_vs_dense
+from olsd_ros.bench.generation import FEATURE, generation_scores, held_out_scenes
+from olsd_ros.grid import voxelize as vz
+from olsd_ros.taxonomy import IGNORE
+
+
+def _pipeline(cfg: BenchConfig, scene: str) -> Any:
+    from olsd_ros.pipeline import CompletionPipeline
+
+    torch.set_num_threads(cfg.threads)
+    return CompletionPipeline.from_pretrained(cfg.scene(scene).models, spec_name=scene)
+
+
+def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
+    """MMD / KID of generated scenes at the default setting vs the held-out scenes (and the real floor)."""
+    s, pipe = cfg.scene(scene), _pipeline(cfg, scene)
+    reference = held_out_scenes(s.data, s.sequences, pipe.spec)
+    g = s.generation
+    floor = None if g.floor_root is None else held_out_scenes(g.floor_root, g.floor_sequences, pipe.spec,
+                                                              g.floor_count)
+    setting = cfg.settings[cfg.default]
+    ours = generation_scores(pipe, reference, g.samples, setting.structure_steps, setting.latent_steps, cfg.seed,
+                             progress, floor)
+    out: dict[str, Any] = {"feature": FEATURE, f"olsd {cfg.default}": ours,
+                           "dense baseline": "not measured: no trained dense-voxel generator in the project"}
+    if ours.get("floor") is not None:
+        out["real floor"] = ours["floor"]
+    return out
+
+
+def sparse_vs_dense(cfg: BenchConfig, scene: str) -> dict[str, Any]:
+    """One denoising step, sparse graph U-Net vs a dense U-Net of the same widths, on the held-out structures."""
+    s, pipe = cfg.scene(scene), _pipeline(cfg, scene)
+    grids = held_out_scenes(s.data, s.sequences, pipe.spec)
+    splits = np.stack([vz.coarse_occupancy((g > 0) & (g != IGNORE), pipe.spec) for g in grids])
+    return measure_sparse_vs_dense(pipe, torch.from_numpy(splits), grids=torch.from_numpy(grids))
