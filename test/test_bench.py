@@ -58,7 +58,8 @@ def test_rows_tables_and_pictures(first_run):
     assert "structure" in rows["olsd fast+labels"]["stages_ms"]
     assert "structure" not in rows["gt-structure: olsd fast+labels"]["stages_ms"]
     md = (out / "bench.md").read_text()
-    assert "| olsd slow+labels | 2 (0) |" in md and "Per-class IoU %" in md
+    assert "| olsd slow+labels | 2 (0) |" in md and "Per-class IoU %" in md and "| kitti | latent |" in md
+    assert bench["model_sizes"]["kitti"]["vae"]["params"] > 0
     assert json.loads((out / "bench.json").read_text())["rows"] == bench["rows"]
     assert bench["pictures"]["kitti"] == str(out / "kitti_grid.png") and (out / "kitti_grid.png").stat().st_size
 

@@ -59,6 +59,10 @@ def markdown(bench: dict[str, Any]) -> str:
              ""]
     for scene, rows in bench["rows"].items():
         lines += _scene_tables(scene, rows)
+    if bench.get("model_sizes"):
+        lines += ["", "## Model sizes", "", "| scene | stage | parameters | MB |", "|---|---|---|---|"]
+        for scene, stages in bench["model_sizes"].items():
+            lines += [f"| {scene} | {st} | {v['params']:,} | {v['mb']} |" for st, v in stages.items()]
     for scene, gen in bench.get("generation", {}).items():
         lines += _generation_table(scene, gen)
     for scene, d in bench.get("sparse_vs_dense", {}).items():

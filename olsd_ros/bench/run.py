@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import datetime
 import json
+import math
 import os
 import platform
 import shutil
@@ -67,6 +68,22 @@ def cached_extra(out: Path, name: str, measure: Callable[[], dict[str, Any]]) ->
     return result
 
 
+def model_sizes(cfg: BenchConfig, scenes: tuple[str, ...]) -> dict[str, dict[str, dict[str, float]]]:
+    """scene -> stage -> {params, mb}: parameter count and file size (MB) of every shipped model stage."""
+    from safetensors import safe_open
+
+    sizes: dict[str, dict[str, dict[str, float]]] = {}
+    for name in scenes:
+        root = Path(cfg.scene(name).models)
+        for stage in ("vae", "structure", "latent", "lmscnet"):
+            path = root / stage / "model.safetensors"
+            if path.is_file():
+                with safe_open(str(path), "pt") as f:
+                    params = sum(math.prod(f.get_slice(k).get_shape()) for k in f.keys())
+                sizes.setdefault(name, {})[stage] = {"params": params, "mb": round(path.stat().st_size / 1e6, 2)}
+    return sizes
+
+
 def machine() -> str:
     return f"{platform.machine()}, {os.cpu_count()} CPU threads, Python {platform.python_version()}"
 
@@ -98,7 +115,7 @@ def benchmark(cfg: BenchConfig, config_path: str, out: Path, scenes: tuple[str, 
     run_jobs(out, jobs, cfg.threads, progress)
     bench: dict[str, Any] = {"created": datetime.datetime.now().isoformat(timespec="seconds"), "machine": machine(),
                              "config": config_path, "scenes": list(scenes), "notes": notes,
-                             "rows": rows_of(cfg, out, jobs)}
+                             "model_sizes": model_sizes(cfg, scenes), "rows": rows_of(cfg, out, jobs)}
     rows = [r.format(default=cfg.default) for r in GRID_ROWS]
     bench["pictures"] = {n: grid_picture(n, out, jobs, rows) for n in scenes}
     if extras:
