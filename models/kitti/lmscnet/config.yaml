@@ -1,0 +1,81 @@
+stage: lmscnet
+spec: kitti
+model:
+  grid:
+  - 256
+  - 256
+  - 32
+  num_classes: 20
+  channels:
+  - 16
+  - 32
+  - 48
+  - 64
+  groups: 8
+  head_channels: 4
+  head_dilations:
+  - 1
+  class_weights:
+  - 0.05882
+  - 0.08282
+  - 0.11918
+  - 1.0
+  - 1.0
+  - 1.0
+  - 0.12354
+  - 0.13487
+  - 1.0
+  - 0.07534
+  - 0.08581
+  - 0.07859
+  - 0.14308
+  - 0.0824
+  - 0.08801
+  - 0.07699
+  - 0.09467
+  - 0.07775
+  - 0.10451
+  - 0.16119
+provenance:
+  steps: 1600
+  seed: 0
+  wall_time_s: 1149.0
+  world_size: 1
+  device: cpu
+  data:
+    root: data/synth_kitti_train
+    train_sequences:
+    - '00'
+    - '01'
+    - '02'
+    - '03'
+    - '04'
+    val_sequences:
+    - '05'
+    augment: true
+    crop:
+    - 128
+    - 128
+  train:
+    steps: 1600
+    batch_size: 2
+    lr: 0.002
+    weight_decay: 0.01
+    betas:
+    - 0.9
+    - 0.99
+    warmup_steps: 50
+    grad_clip: 1.0
+    ema_decay: 0.99
+    num_workers: 1
+    eval_every: 400
+    ckpt_every: 100
+    log_every: 20
+    eval_batches: 5
+  git_revision: f184568eb3ed1668005701d6e7f6cfc22501be52
+  torch: 2.13.0+cpu
+  date: '2026-12-14T04:02:59Z'
+format_version: 1
+weights:
+  file: model.safetensors
+  sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
