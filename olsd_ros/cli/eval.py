@@ -18,8 +18,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("input", help="SemanticKITTI sequence folder (velodyne/, voxels/*.label) or ROS 2 bag folder")
     p.add_argument("--out", required=True, help="output folder")
-    p.add_argument("--method", default="olsd", help="olsd (the pipeline) or scan (the voxelized input alone)")
-    p.add_argument("--model", help="model dir with vae/, structure/, latent/ (method olsd)")
+    p.add_argument("--method", default="olsd", help="olsd (the pipeline), scan (the voxelized input alone) or "
+                   "lmscnet (the regression baseline)")
+    p.add_argument("--model", help="model dir: with vae/, structure/, latent/ (olsd), or an "
+                   "lmscnet model dir (e.g. models/kitti/lmscnet)")
     p.add_argument("--preset", default="kitti", help="scene preset of the scan baseline (olsd: the model's)")
     p.add_argument("--structure-steps", type=int, default=10, help="DDIM steps of stage 1")
     p.add_argument("--latent-steps", type=int, default=10, help="DDIM steps of stage 2")
