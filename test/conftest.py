@@ -28,3 +28,13 @@ def real_cloud_path() -> Path:
     if not REAL_CLOUD.is_file():
         pytest.fail(f"real PointCloud2 message missing at {REAL_CLOUD}")
     return REAL_CLOUD
+
+
+@pytest.fixture(scope="session")
+def tiny_models(tmp_path_factory) -> Path:
+    """A tiny pipeline model dir (vae/, structure/, latent/) trained once per session; tests only read it."""
+    import torch
+    from tiny_models import tiny_model_dir
+
+    torch.set_num_threads(1)
+    return tiny_model_dir(tmp_path_factory.mktemp("tiny_models"))

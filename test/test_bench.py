@@ -9,7 +9,6 @@ from pathlib import Path
 import pytest
 import torch
 import yaml
-from tiny_models import tiny_model_dir
 
 from olsd_ros.bench import jobs as J
 from olsd_ros.bench.config import BenchConfigError, load_bench_config
@@ -19,11 +18,11 @@ from olsd_ros.synth.writer import SynthOptions, synthesize
 
 
 @pytest.fixture(scope="module")
-def setup(tmp_path_factory) -> tuple[Path, Path]:
+def setup(tmp_path_factory, tiny_models) -> tuple[Path, Path]:
     """(bench config path, a folder) over one 3-frame synthetic kitti sequence with GT at frames 0 and 2."""
     torch.set_num_threads(1)
     tmp = tmp_path_factory.mktemp("bench")
-    models = tiny_model_dir(tmp / "tiny")
+    models = tiny_models
     synthesize(tmp / "data", 7, 1, SynthOptions("kitti", 3, 2), progress=False)
     cfg = {"seed": 0, "threads": 1, "default": "fast", "quality": "slow",
            "settings": {"fast": {"structure_steps": 1, "latent_steps": 1},

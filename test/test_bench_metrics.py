@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 import torch
-from tiny_models import tiny_model_dir
 
 from olsd_ros.bench.dense import DenseLatentUNet, peak_rss_during
 from olsd_ros.bench.generation import kid, mmd_rbf, scene_features, standardise
@@ -52,8 +51,8 @@ def test_standardise_uses_the_reference_statistics_with_a_floored_scale():
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    models = tiny_model_dir(tmp_path_factory.mktemp("bench_metrics"))
+def tiny(tiny_models):
+    models = tiny_models
     grids = SemanticGridDataset(models.parent / "data", ["00"], KITTI, augment=False)
     return load_vae(models / "vae", "cpu", "kitti"), torch.stack([grids[i] for i in range(3)])
 

@@ -11,8 +11,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
-from tiny_models import tiny_model_dir
 
 from olsd_ros.cli import eval as eval_cli
 from olsd_ros.data.bags import read_clouds, write_kitti_bag
@@ -33,9 +31,8 @@ SUMMARY_KEYS = {"frames", "completed", "failed", "scored", "iou", "miou", "preci
 
 
 @pytest.fixture(scope="module")
-def models(tmp_path_factory) -> Path:
-    torch.set_num_threads(1)
-    return tiny_model_dir(tmp_path_factory.mktemp("tiny"))
+def models(tiny_models) -> Path:
+    return tiny_models
 
 
 @pytest.fixture(scope="module")

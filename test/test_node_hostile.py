@@ -17,7 +17,6 @@ import numpy as np
 import pytest
 from ros_helpers import PROFILE
 from test_node_process import STAMP, Probe, check_completed_map, node_process
-from tiny_models import tiny_model_dir
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
@@ -176,8 +175,8 @@ def hostile_probe(proc: Any, log: Path) -> Iterator[HostileProbe]:
 
 
 @pytest.fixture(scope="module")
-def models(tmp_path_factory) -> Path:
-    return tiny_model_dir(tmp_path_factory.mktemp("node_hostile"))
+def models(tiny_models) -> Path:
+    return tiny_models
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 import pytest
 from test_colcon_build import SKIP
-from tiny_models import tiny_model_dir
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
@@ -46,8 +45,8 @@ def large_data_profile() -> Iterator[None]:
 
 
 @pytest.fixture(scope="module")
-def models(tmp_path_factory) -> Path:
-    return tiny_model_dir(tmp_path_factory.mktemp("node_process"))
+def models(tiny_models) -> Path:
+    return tiny_models
 
 
 @pytest.fixture(scope="module")

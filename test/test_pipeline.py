@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 import torch
-from tiny_models import tiny_model_dir
 
 from olsd_ros.cli.main import main
 from olsd_ros.data import semantickitti as sk
@@ -17,8 +16,8 @@ STAGES = {"voxelize", "structure", "graph", "latent", "decode", "total"}
 
 
 @pytest.fixture(scope="module")
-def models(tmp_path_factory):
-    return tiny_model_dir(tmp_path_factory.mktemp("pipeline"))
+def models(tiny_models):
+    return tiny_models
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,6 @@ import sys
 from pathlib import Path
 
 import pytest
-from tiny_models import tiny_model_dir
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
 import soak  # noqa: E402
@@ -29,8 +28,8 @@ RSS_GROWTH_BOUND_MB = 50.0
 
 
 @pytest.fixture(scope="module")
-def models(tmp_path_factory) -> Path:
-    return tiny_model_dir(tmp_path_factory.mktemp("soak"))
+def models(tiny_models) -> Path:
+    return tiny_models
 
 
 def test_short_soak_keeps_serving_with_flat_memory(models, tmp_path, monkeypatch):

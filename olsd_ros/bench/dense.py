@@ -27,6 +27,7 @@ from torch import nn
 
 from olsd_ros.latent.config import LatentConfig
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, latent_graphs, scene_counts, unet_graphs
+from olsd_ros.nn.conv3d import Conv3d
 from olsd_ros.nn.embedding import timestep_embedding
 from olsd_ros.vae.graphs import OctreeGraphs
 
@@ -47,13 +48,13 @@ class DenseResBlock(nn.Module):
     def __init__(self, in_c: int, out_c: int, emb_dim: int, groups: int, dropout: float, kernel: int) -> None:
         super().__init__()
         self.norm1 = nn.GroupNorm(math.gcd(groups, in_c), in_c)
-        self.conv1 = nn.Conv3d(in_c, out_c, kernel, padding=kernel // 2, bias=False)
+        self.conv1 = Conv3d(in_c, out_c, kernel, padding=kernel // 2, bias=False)
         self.norm2 = nn.GroupNorm(math.gcd(groups, out_c), out_c)
         self.emb = nn.Sequential(nn.SiLU(), nn.Linear(emb_dim, 2 * out_c))
         self.dropout = nn.Dropout(dropout)
-        self.conv2 = nn.Conv3d(out_c, out_c, kernel, padding=kernel // 2, bias=False)
+        self.conv2 = Conv3d(out_c, out_c, kernel, padding=kernel // 2, bias=False)
         nn.init.zeros_(self.conv2.weight)
-        self.skip = nn.Identity() if in_c == out_c else nn.Conv3d(in_c, out_c, 1)
+        self.skip = nn.Identity() if in_c == out_c else Conv3d(in_c, out_c, 1)
 
     def forward(self, x: torch.Tensor, emb: torch.Tensor) -> torch.Tensor:
         scale, shift = self.emb(emb)[:, :, None, None, None].chunk(2, dim=1)
@@ -78,19 +79,19 @@ class DenseLatentUNet(nn.Module):
         c0, emb_dim = self.channels[0], 4 * self.channels[0]
         args = (emb_dim, groups, dropout, kernel)
         self.time_mlp = nn.Sequential(nn.Linear(c0, emb_dim), nn.SiLU(), nn.Linear(emb_dim, emb_dim))
-        self.conv_in = nn.Conv3d(latent_dim, c0, kernel, padding=kernel // 2, bias=False)
+        self.conv_in = Conv3d(latent_dim, c0, kernel, padding=kernel // 2, bias=False)
         self.down, self.downsample, self.up, self.upsample = (nn.ModuleList() for _ in range(4))
         for i, ch in enumerate(self.channels):
             self.down.append(_blocks(blocks_per_level, ch, ch, *args))
             if i + 1 < len(self.channels):
-                self.downsample.append(nn.Conv3d(ch, self.channels[i + 1], 2, stride=2))
+                self.downsample.append(Conv3d(ch, self.channels[i + 1], 2, stride=2))
         self.mid = _blocks(1, self.channels[-1], self.channels[-1], *args)
         for i in reversed(range(len(self.channels))):
             self.up.append(_blocks(blocks_per_level, 2 * self.channels[i], self.channels[i], *args))
             if i > 0:
                 self.upsample.append(nn.ConvTranspose3d(self.channels[i], self.channels[i - 1], 2, stride=2))
         self.norm_out = nn.GroupNorm(math.gcd(groups, c0), c0)
-        self.conv_out = nn.Conv3d(c0, latent_dim, 1)
+        self.conv_out = Conv3d(c0, latent_dim, 1)
         nn.init.zeros_(self.conv_out.weight)
         nn.init.zeros_(self.conv_out.bias)
 

@@ -15,6 +15,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from olsd_ros.nn.conv3d import Conv3d
+
 
 def group_norm(channels: int, groups: int) -> nn.GroupNorm:
     """GroupNorm with the largest group count <= `groups` that divides `channels`."""
@@ -82,7 +84,7 @@ class ResConv3d(nn.Module):
 
     def __init__(self, channels: int, dilation: int) -> None:
         super().__init__()
-        self.conv = nn.Conv3d(channels, channels, 3, padding=dilation, dilation=dilation)
+        self.conv = Conv3d(channels, channels, 3, padding=dilation, dilation=dilation)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return x + self.conv(F.relu(x))

@@ -13,6 +13,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from olsd_ros.nn.conv3d import Conv3d
 from olsd_ros.taxonomy import IGNORE
 
 Patch = tuple[int, int, int]
@@ -58,10 +59,10 @@ def scatter_patches(patches: torch.Tensor, coords: torch.Tensor, grid_shape: tup
     return blocks.permute(0, 1, 4, 2, 5, 3, 6).reshape(b, x, y, z)
 
 
-def _conv3d(in_c: int, out_c: int, patch: Patch) -> nn.Conv3d:
+def _conv3d(in_c: int, out_c: int, patch: Patch) -> Conv3d:
     """A 'same' 3D conv with a 3-wide kernel along each patch axis of size > 1 (1 along the others, e.g. pz = 1)."""
     kernel = tuple(3 if s > 1 else 1 for s in patch)
-    return nn.Conv3d(in_c, out_c, kernel, padding=tuple(k // 2 for k in kernel))
+    return Conv3d(in_c, out_c, kernel, padding=tuple(k // 2 for k in kernel))
 
 
 class PatchEncoder(nn.Module):

@@ -13,6 +13,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from olsd_ros.nn.conv3d import Conv3d
 from olsd_ros.nn.embedding import timestep_embedding
 
 
@@ -27,11 +28,11 @@ class ResBlock3d(nn.Module):
     def __init__(self, in_channels: int, out_channels: int, emb_dim: int, groups: int = 8,
                  dropout: float = 0.0) -> None:
         super().__init__()
-        self.norm1, self.conv1 = group_norm(in_channels, groups), nn.Conv3d(in_channels, out_channels, 3, padding=1)
+        self.norm1, self.conv1 = group_norm(in_channels, groups), Conv3d(in_channels, out_channels, 3, padding=1)
         self.film = nn.Linear(emb_dim, 2 * out_channels)
-        self.norm2, self.conv2 = group_norm(out_channels, groups), nn.Conv3d(out_channels, out_channels, 3, padding=1)
+        self.norm2, self.conv2 = group_norm(out_channels, groups), Conv3d(out_channels, out_channels, 3, padding=1)
         self.dropout = nn.Dropout(dropout)
-        self.skip = nn.Conv3d(in_channels, out_channels, 1) if in_channels != out_channels else nn.Identity()
+        self.skip = Conv3d(in_channels, out_channels, 1) if in_channels != out_channels else nn.Identity()
         nn.init.zeros_(self.conv2.weight)
         nn.init.zeros_(self.conv2.bias)
 
@@ -48,7 +49,7 @@ class Upsample3d(nn.Module):
 
     def __init__(self, channels: int) -> None:
         super().__init__()
-        self.conv = nn.Conv3d(channels, channels, 3, padding=1)
+        self.conv = Conv3d(channels, channels, 3, padding=1)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.conv(F.interpolate(x, scale_factor=2.0, mode="nearest"))
@@ -66,7 +67,7 @@ class StructureUNet(nn.Module):
         channels = list(channels)
         self.channels, emb_dim = channels, 4 * channels[0]
         self.time_mlp = nn.Sequential(nn.Linear(channels[0], emb_dim), nn.SiLU(), nn.Linear(emb_dim, emb_dim))
-        self.conv_in = nn.Conv3d(in_channels, channels[0], 3, padding=1)
+        self.conv_in = Conv3d(in_channels, channels[0], 3, padding=1)
         self.down_blocks, self.downs = nn.ModuleList(), nn.ModuleList()
         prev = channels[0]
         for i, ch in enumerate(channels):
@@ -74,7 +75,7 @@ class StructureUNet(nn.Module):
                 ResBlock3d(prev if b == 0 else ch, ch, emb_dim, groups, dropout) for b in range(blocks_per_level)))
             prev = ch
             if i < len(channels) - 1:
-                self.downs.append(nn.Conv3d(ch, ch, 3, stride=2, padding=1))
+                self.downs.append(Conv3d(ch, ch, 3, stride=2, padding=1))
         self.mid = nn.ModuleList([ResBlock3d(prev, prev, emb_dim, groups, dropout) for _ in range(2)])
         self.up_blocks, self.ups = nn.ModuleList(), nn.ModuleList()
         for i in reversed(range(len(channels))):
@@ -85,7 +86,7 @@ class StructureUNet(nn.Module):
             if i > 0:
                 self.ups.append(Upsample3d(ch))
         self.norm_out = group_norm(channels[0], groups)
-        self.conv_out = nn.Conv3d(channels[0], in_channels, 3, padding=1)
+        self.conv_out = Conv3d(channels[0], in_channels, 3, padding=1)
         nn.init.zeros_(self.conv_out.weight)
         nn.init.zeros_(self.conv_out.bias)
 
