@@ -6,8 +6,8 @@ completion_node:
     scene: kitti               # read-only; kitti or indoor: grid, voxel size and taxonomy of the models
     model_dir: ""              # read-only; folder with vae/, structure/, latent/; "" = the shipped models of scene
     device: auto               # read-only; auto (cuda when available), cpu or cuda
-    structure_steps: 10        # 1..1000 diffusion steps of the structure stage
-    latent_steps: 10           # 1..1000 diffusion steps of the latent (semantics) stage
+    structure_steps: 3         # 1..1000 diffusion steps of the structure stage
+    latent_steps: 3            # 1..1000 diffusion steps of the latent (semantics) stage
     mask_mode: occupied        # occupied or tristate (also pin ray-carved free space)
     use_labels: true           # use the cloud's integer `label` field (raw taxonomy ids) when it has one
     seed: 0                    # 0..2^31-1 sampler seed

@@ -9,6 +9,10 @@ from olsd_ros.errors import OlsdError
 
 STAGES = ("vae", "structure", "latent")
 
+COMPLETION_STEPS = 3
+"""DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): the
+fastest measured without a loss in held-out IoU / mIoU against 5-50 steps (docs/benchmark.md)."""
+
 
 def shipped_models_root() -> Path:
     """The `models/` folder: beside the package in a source checkout, else under the install prefix."""

@@ -26,7 +26,7 @@ from olsd_ros.grid import voxelize as vz
 from olsd_ros.latent.blend import known_latents
 from olsd_ros.latent.graphs import latent_graphs
 from olsd_ros.latent.model import LatentModel
-from olsd_ros.models_dir import check_model_dir
+from olsd_ros.models_dir import COMPLETION_STEPS, check_model_dir
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
@@ -54,8 +54,8 @@ class Completion:
 
 @dataclass(frozen=True)
 class SamplingOptions:
-    structure_steps: int = 10
-    latent_steps: int = 10
+    structure_steps: int = COMPLETION_STEPS
+    latent_steps: int = COMPLETION_STEPS
     mask_mode: str = "occupied"
     repaint: RePaint | None = None
     seed: int = 0
@@ -198,9 +198,10 @@ class CompletionPipeline:
 
     # ---- public API ----------------------------------------------------------------------------
     @torch.no_grad()
-    def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = 10,
-                 latent_steps: int = 10, mask_mode: str = "occupied", seed: int = 0, repaint: RePaint | None = None,
-                 num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True,
+    def complete(self, points: np.ndarray, labels: np.ndarray | None = None,
+                 structure_steps: int = COMPLETION_STEPS, latent_steps: int = COMPLETION_STEPS,
+                 mask_mode: str = "occupied", seed: int = 0, repaint: RePaint | None = None, num_samples: int = 1,
+                 max_range: float = 80.0, keep_observed: bool = True,
                  structure: np.ndarray | None = None) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
@@ -240,7 +241,8 @@ class CompletionPipeline:
 
     @torch.no_grad()
     def complete_semantics(self, split_grid: np.ndarray, known_grid: np.ndarray | None = None,
-                           latent_steps: int = 10, seed: int = 0, repaint: RePaint | None = None) -> Completion:
+                           latent_steps: int = COMPLETION_STEPS, seed: int = 0,
+                           repaint: RePaint | None = None) -> Completion:
         """Stage 2 only, on a given structure bool [32, 32, 16] (e.g. ground-truth coarse occupancy, the paper's
         semantic-completion protocol), anchored to the labeled voxels of known_grid uint8 [X, Y, Z] if given."""
         split_grid = self._checked_structure(split_grid)

@@ -23,6 +23,7 @@ from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import OlsdError
 from olsd_ros.grid.voxelize import occupancy, semantic_grid
+from olsd_ros.models_dir import COMPLETION_STEPS
 from olsd_ros.node import messages, params
 from olsd_ros.node.scan_input import Rejected, prepare
 from olsd_ros.node.stats import Stats
@@ -56,7 +57,8 @@ class EchoPipeline:
         self.calls: list[dict] = []
         self.fail_next = False
 
-    def complete(self, points, labels=None, structure_steps=10, latent_steps=10, mask_mode="occupied", seed=0):
+    def complete(self, points, labels=None, structure_steps=COMPLETION_STEPS, latent_steps=COMPLETION_STEPS,
+                 mask_mode="occupied", seed=0):
         self.calls.append(dict(n=len(points), labels=labels, structure_steps=structure_steps, mask_mode=mask_mode))
         if self.fail_next:
             self.fail_next = False
@@ -364,7 +366,8 @@ def test_node_completes_a_real_kitti_scan(harness, kitti_scan):
     expected = EchoPipeline().complete(*_prepared(msg)).grid
     assert cloud.width * cloud.height == np.count_nonzero(expected) > 1000
     call = harness.pipeline.calls[-1]
-    assert call["labels"] is not None and call["structure_steps"] == 10 and call["mask_mode"] == "occupied"
+    assert call["labels"] is not None and call["mask_mode"] == "occupied"
+    assert call["structure_steps"] == COMPLETION_STEPS
     assert wait_until(lambda: any(len(m.markers) > 1 for m in harness.markers))
     markers = next(m for m in harness.markers if len(m.markers) > 1).markers
     assert markers[0].action == Marker.DELETEALL and {"road", "building", "car"} <= {m.ns for m in markers[1:]}

@@ -9,16 +9,18 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from olsd_ros.models_dir import COMPLETION_STEPS
+
 if TYPE_CHECKING:
     from olsd_ros.diffusion import RePaint
     from olsd_ros.pipeline import Completion, CompletionPipeline
 
 
-def _common(p: argparse.ArgumentParser) -> None:
+def _common(p: argparse.ArgumentParser, steps: int = 10) -> None:
     p.add_argument("--model", required=True, help="model dir with vae/, structure/, latent/ (e.g. models/kitti)")
     p.add_argument("--out", required=True, help="output voxel .label file (uint16 raw ids)")
-    p.add_argument("--structure-steps", type=int, default=10, help="DDIM steps of stage 1")
-    p.add_argument("--latent-steps", type=int, default=10, help="DDIM steps of stage 2")
+    p.add_argument("--structure-steps", type=int, default=steps, help=f"DDIM steps of stage 1 (default {steps})")
+    p.add_argument("--latent-steps", type=int, default=steps, help=f"DDIM steps of stage 2 (default {steps})")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--samples", type=int, default=1, help="samples; >1 also writes OUT.uncertainty.npy")
     p.add_argument("--repaint", type=int, nargs=2, metavar=("JUMP", "N"), help="RePaint jump length and count")
@@ -32,7 +34,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--labels", help="point labels .label (raw ids) to anchor the semantics")
     c.add_argument("--mask-mode", choices=("occupied", "tristate"), default="occupied")
     c.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
-    _common(c)
+    _common(c, COMPLETION_STEPS)
     c.set_defaults(func=run_complete)
     g = subparsers.add_parser("generate", help="generate a scene unconditionally")
     _common(g)

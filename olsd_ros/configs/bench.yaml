@@ -5,9 +5,9 @@ threads: 2                 # torch threads of each evaluation job: the whole 2-c
 default: default           # the setting the node ships with (launch_configs/completion.yaml)
 quality: quality
 settings:
-  default: {structure_steps: 5, latent_steps: 5}
+  default: {structure_steps: 3, latent_steps: 3}
   quality: {structure_steps: 20, latent_steps: 20}
-steps_sweep: [5, 10, 20, 50]   # DDIM steps of both stages
+steps_sweep: [3, 5, 10, 20, 50]   # DDIM steps of both stages
 sweep_frames: 2                # GT frames per held-out sequence in the sweep
 scenes:
   kitti:

@@ -28,6 +28,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.models_dir import COMPLETION_STEPS
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -44,8 +45,8 @@ class EvalSettings:
     method: str = "olsd"
     model: str | None = None
     preset: str = "kitti"
-    structure_steps: int = 10
-    latent_steps: int = 10
+    structure_steps: int = COMPLETION_STEPS
+    latent_steps: int = COMPLETION_STEPS
     mask_mode: str = "occupied"
     use_labels: bool = False
     keep_observed: bool = True

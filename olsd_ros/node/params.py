@@ -12,6 +12,7 @@ from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
+from olsd_ros.models_dir import COMPLETION_STEPS
 from olsd_ros.spec import PRESETS
 
 DEVICES = ("auto", "cpu", "cuda")
@@ -50,8 +51,10 @@ PARAMS: tuple[ParamSpec, ...] = (
               "empty = the shipped models of `scene`", read_only=True),
     ParamSpec("device", "auto", "torch device for inference; auto = cuda when available, else cpu",
               choices=DEVICES, read_only=True),
-    ParamSpec("structure_steps", 10, "diffusion steps of the structure (occupancy) stage", low=1, high=MAX_STEPS),
-    ParamSpec("latent_steps", 10, "diffusion steps of the latent (semantics) stage", low=1, high=MAX_STEPS),
+    ParamSpec("structure_steps", COMPLETION_STEPS, "diffusion steps of the structure (occupancy) stage",
+              low=1, high=MAX_STEPS),
+    ParamSpec("latent_steps", COMPLETION_STEPS, "diffusion steps of the latent (semantics) stage",
+              low=1, high=MAX_STEPS),
     ParamSpec("mask_mode", "occupied", "what the observation pins: occupied voxels only, or occupied + "
               "ray-carved free space (tristate)", choices=MASK_MODES),
     ParamSpec("use_labels", True, "use the cloud's integer `label` field (raw ids of the scene taxonomy) "

@@ -3,8 +3,8 @@ spec: kitti
 model:
   latent_dim: 16
   channels:
+  - 32
   - 64
-  - 128
   blocks_per_level: 1
   groups: 8
   dropout: 0.0
@@ -48,7 +48,7 @@ model:
 provenance:
   steps: 1500
   seed: 0
-  wall_time_s: 1817.8
+  wall_time_s: 2372.9
   world_size: 1
   device: cpu
   data:
@@ -84,10 +84,10 @@ provenance:
     ckpt_every: 100
     log_every: 25
     eval_batches: 4
-  git_revision: 81f9168b728790d32ead622f5e061f11825db52f-dirty
+  git_revision: e073962106944df3908c19f62014af40a2c04570
   torch: 2.13.0+cpu
-  date: '2026-12-14T02:27:24Z'
+  date: '2026-12-14T04:08:52Z'
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: f9bd4b3bd9198cfeff93abbb05becad01b006a2f9e7728bffde72056a9c5b955
+  sha256: aa5555a48cf0b5a34dce9d1ef4fbef26513bc0fe3680664fa25d1dc89f375a51
