@@ -8,7 +8,7 @@ completion_node:
     device: auto               # read-only; auto (cuda when available), cpu or cuda
     structure_steps: 3         # 1..1000 diffusion steps of the structure stage
     latent_steps: 3            # 1..1000 diffusion steps of the latent (semantics) stage
-    mask_mode: occupied        # occupied or tristate (also pin ray-carved free space)
+    mask_mode: tristate        # tristate (hits and ray-carved free space) or occupied (hits only)
     use_labels: true           # use the cloud's integer `label` field (raw taxonomy ids) when it has one
     seed: 0                    # 0..2^31-1 sampler seed
     max_range: 0.0             # m; drop points farther from the sensor; 0 = no limit

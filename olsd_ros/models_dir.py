@@ -12,6 +12,9 @@ STAGES = ("vae", "structure", "latent")
 COMPLETION_STEPS = 3
 """DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): the
 fastest measured without a loss in held-out IoU / mIoU against 5-50 steps (docs/benchmark.md)."""
+COMPLETION_MASK_MODE = "tristate"
+"""What the scan pins in the shipped setting: hit cells and ray-carved free cells (held-out IoU 0.40 vs 0.30
+with hits only, for ~0.2 s of carving; docs/benchmark.md)."""
 
 
 def shipped_models_root() -> Path:

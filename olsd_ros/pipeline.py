@@ -26,7 +26,7 @@ from olsd_ros.grid import voxelize as vz
 from olsd_ros.latent.blend import known_latents
 from olsd_ros.latent.graphs import latent_graphs
 from olsd_ros.latent.model import LatentModel
-from olsd_ros.models_dir import COMPLETION_STEPS, check_model_dir
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS, check_model_dir
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
@@ -56,7 +56,7 @@ class Completion:
 class SamplingOptions:
     structure_steps: int = COMPLETION_STEPS
     latent_steps: int = COMPLETION_STEPS
-    mask_mode: str = "occupied"
+    mask_mode: str = COMPLETION_MASK_MODE
     repaint: RePaint | None = None
     seed: int = 0
     num_samples: int = 1
@@ -200,8 +200,8 @@ class CompletionPipeline:
     @torch.no_grad()
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None,
                  structure_steps: int = COMPLETION_STEPS, latent_steps: int = COMPLETION_STEPS,
-                 mask_mode: str = "occupied", seed: int = 0, repaint: RePaint | None = None, num_samples: int = 1,
-                 max_range: float = 80.0, keep_observed: bool = True,
+                 mask_mode: str = COMPLETION_MASK_MODE, seed: int = 0, repaint: RePaint | None = None,
+                 num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True,
                  structure: np.ndarray | None = None) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
@@ -221,7 +221,7 @@ class CompletionPipeline:
             else:
                 observed = vz.semantic_grid(pts, labels, self.spec)
             if opts.mask_mode == "tristate":
-                state = carving.coarse_tri_state(carving.tri_state(pts, self.spec, max_range), self.spec)
+                state = carving.coarse_tri_state_of_scan(pts, self.spec, max_range)
             else:
                 occ = vz.coarse_occupancy(observed > 0, self.spec)
                 state = np.where(occ, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8)

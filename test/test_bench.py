@@ -46,7 +46,8 @@ def test_rows_tables_and_pictures(first_run):
     out, bench = first_run
     rows = bench["rows"]["kitti"]
     assert list(rows) == ["scan+labels", "olsd fast", "olsd fast+labels", "olsd slow+labels",
-                          "gt-structure: olsd fast+labels", "gt-structure: scan+labels", "steps 1", "steps 3"]
+                          "olsd fast+labels, hits only", "gt-structure: olsd fast+labels", "gt-structure: scan+labels",
+                          "steps 1", "steps 3"]
     assert any("lmscnet baseline is skipped" in n for n in bench["notes"])  # no lmscnet/ in the tiny models
     for name, r in rows.items():
         assert r["exit_codes"] == [0] and not r["missing_jobs"], name

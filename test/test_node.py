@@ -23,7 +23,7 @@ from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import OlsdError
 from olsd_ros.grid.voxelize import occupancy, semantic_grid
-from olsd_ros.models_dir import COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 from olsd_ros.node import messages, params
 from olsd_ros.node.scan_input import Rejected, prepare
 from olsd_ros.node.stats import Stats
@@ -58,7 +58,7 @@ class EchoPipeline:
         self.fail_next = False
 
     def complete(self, points, labels=None, structure_steps=COMPLETION_STEPS, latent_steps=COMPLETION_STEPS,
-                 mask_mode="occupied", seed=0):
+                 mask_mode=COMPLETION_MASK_MODE, seed=0):
         self.calls.append(dict(n=len(points), labels=labels, structure_steps=structure_steps, mask_mode=mask_mode))
         if self.fail_next:
             self.fail_next = False
@@ -366,7 +366,7 @@ def test_node_completes_a_real_kitti_scan(harness, kitti_scan):
     expected = EchoPipeline().complete(*_prepared(msg)).grid
     assert cloud.width * cloud.height == np.count_nonzero(expected) > 1000
     call = harness.pipeline.calls[-1]
-    assert call["labels"] is not None and call["mask_mode"] == "occupied"
+    assert call["labels"] is not None and call["mask_mode"] == COMPLETION_MASK_MODE
     assert call["structure_steps"] == COMPLETION_STEPS
     assert wait_until(lambda: any(len(m.markers) > 1 for m in harness.markers))
     markers = next(m for m in harness.markers if len(m.markers) > 1).markers
@@ -405,10 +405,10 @@ def test_runtime_parameter_changes_are_validated(harness):
     assert not refused[0].successful and "occupied, tristate" in refused[0].reason
     assert not refused[1].successful and "read-only" in refused[1].reason
     assert not node.set_parameters([Parameter("structure_steps", value=2.5)])[0].successful
-    assert all(r.successful for r in node.set_parameters([Parameter("structure_steps", value=3),
-                                                          Parameter("mask_mode", value="tristate")]))
+    assert all(r.successful for r in node.set_parameters([Parameter("structure_steps", value=4),
+                                                          Parameter("mask_mode", value="occupied")]))
     harness.send_until(ros_cloud(valid_cloud(), "velodyne", 300), lambda: harness.answer(300) is not None)
-    assert harness.pipeline.calls[-1]["structure_steps"] == 3 and harness.pipeline.calls[-1]["mask_mode"] == "tristate"
+    assert harness.pipeline.calls[-1]["structure_steps"] == 4 and harness.pipeline.calls[-1]["mask_mode"] == "occupied"
 
 
 def test_reset_clears_outputs_and_counters(harness):

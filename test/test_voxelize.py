@@ -93,3 +93,15 @@ def test_ray_carving_real_scan_consistent(kitti_seq):
     assert free.sum() > 5 * occ.sum()
     # the ground below the road is never seen through: free space stays above the lowest hits
     assert free[:, :, 0].sum() < 0.01 * free.sum()
+
+
+def test_coarse_carving_of_a_scan_matches_the_fine_carving(kitti_seq):
+    """The online coarse carving: the same OCCUPIED cells, >= 99% of all cells as carving at the fine level."""
+    scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")
+    fine = carving.coarse_tri_state(carving.tri_state(scan, KITTI), KITTI)
+    fast = carving.coarse_tri_state_of_scan(scan, KITTI)
+    assert fast.shape == KITTI.coarse and ((fast == carving.OCCUPIED) == (fine == carving.OCCUPIED)).all()
+    assert (fast == fine).mean() >= 0.99 and (fast == carving.FREE).sum() > 1000
+    single = carving.coarse_tri_state_of_scan(np.array([[10.1, 0.1, 0.1]]), KITTI)
+    assert single[6, 16, 5] == carving.OCCUPIED and (single[:6, 16, 5] == carving.FREE).all()
+    assert (single == carving.FREE).sum() == 6

@@ -50,6 +50,8 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
         f"olsd {cfg.default}": (*_olsd(scene, default), *seed),
         f"olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels"), *seed),
         f"olsd {cfg.quality}+labels": (*_olsd(scene, quality, "--use-labels"), *seed),
+        f"olsd {cfg.default}+labels, hits only": (*_olsd(scene, default, "--use-labels", "--mask-mode", "occupied"),
+                                                 *seed),
         f"gt-structure: olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels", "--structure", "truth"),
                                                      *seed),
         "gt-structure: scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels",

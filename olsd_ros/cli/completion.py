@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from olsd_ros.models_dir import COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 
 if TYPE_CHECKING:
     from olsd_ros.diffusion import RePaint
@@ -32,7 +32,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c = subparsers.add_parser("complete", help="complete one scan into a semantic voxel grid")
     c.add_argument("scan", help="scan .bin (float32 x,y,z,intensity, sensor frame)")
     c.add_argument("--labels", help="point labels .label (raw ids) to anchor the semantics")
-    c.add_argument("--mask-mode", choices=("occupied", "tristate"), default="occupied")
+    c.add_argument("--mask-mode", choices=("occupied", "tristate"), default=COMPLETION_MASK_MODE)
     c.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
     _common(c, COMPLETION_STEPS)
     c.set_defaults(func=run_complete)

@@ -25,7 +25,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--preset", default="kitti", help="scene preset of the scan baseline (olsd: the model's)")
     p.add_argument("--structure-steps", type=int, default=3, help="DDIM steps of stage 1 (3: the node's default)")
     p.add_argument("--latent-steps", type=int, default=3, help="DDIM steps of stage 2 (3: the node's default)")
-    p.add_argument("--mask-mode", choices=("occupied", "tristate"), default="occupied")
+    p.add_argument("--mask-mode", choices=("occupied", "tristate"), default="tristate",
+                   help="what the scan pins: hit cells, or also ray-carved free cells (default)")
     p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method")
     p.add_argument("--no-keep-observed", action="store_true", help="olsd with labels: do not restore the scan's "
                    "labels in the decoded grid (the raw decoder output)")

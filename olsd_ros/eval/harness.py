@@ -28,7 +28,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.models_dir import COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -47,7 +47,7 @@ class EvalSettings:
     preset: str = "kitti"
     structure_steps: int = COMPLETION_STEPS
     latent_steps: int = COMPLETION_STEPS
-    mask_mode: str = "occupied"
+    mask_mode: str = COMPLETION_MASK_MODE
     use_labels: bool = False
     keep_observed: bool = True
     structure: str = "predicted"

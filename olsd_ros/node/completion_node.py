@@ -36,7 +36,7 @@ from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 
 from olsd_ros.errors import OlsdError
-from olsd_ros.models_dir import COMPLETION_STEPS, check_model_dir, default_model_dir
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS, check_model_dir, default_model_dir
 from olsd_ros.node import messages
 from olsd_ros.node.params import PARAMS, Settings, descriptor, validate
 from olsd_ros.node.scan_input import Rejected, prepare
@@ -63,7 +63,8 @@ class Pipeline(Protocol):
     spec: SceneSpec
 
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = COMPLETION_STEPS,
-                 latent_steps: int = COMPLETION_STEPS, mask_mode: str = "occupied", seed: int = 0) -> Completion: ...
+                 latent_steps: int = COMPLETION_STEPS, mask_mode: str = COMPLETION_MASK_MODE,
+                 seed: int = 0) -> Completion: ...
 
 
 class PipelineFactory(Protocol):

@@ -12,7 +12,7 @@ from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-from olsd_ros.models_dir import COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 from olsd_ros.spec import PRESETS
 
 DEVICES = ("auto", "cpu", "cuda")
@@ -55,7 +55,7 @@ PARAMS: tuple[ParamSpec, ...] = (
               low=1, high=MAX_STEPS),
     ParamSpec("latent_steps", COMPLETION_STEPS, "diffusion steps of the latent (semantics) stage",
               low=1, high=MAX_STEPS),
-    ParamSpec("mask_mode", "occupied", "what the observation pins: occupied voxels only, or occupied + "
+    ParamSpec("mask_mode", COMPLETION_MASK_MODE, "what the observation pins: occupied voxels only, or occupied + "
               "ray-carved free space (tristate)", choices=MASK_MODES),
     ParamSpec("use_labels", True, "use the cloud's integer `label` field (raw ids of the scene taxonomy) "
               "when it has one"),

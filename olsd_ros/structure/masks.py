@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from olsd_ros.grid.carving import OCCUPIED, UNKNOWN, coarse_tri_state, tri_state
+from olsd_ros.grid.carving import OCCUPIED, UNKNOWN, coarse_tri_state_of_scan
 from olsd_ros.grid.voxelize import coarse_occupancy, occupancy
 from olsd_ros.spec import SceneSpec
 
@@ -39,7 +39,7 @@ def scan_condition(points: np.ndarray, spec: SceneSpec, mode: str = "occupied", 
     """Points [N, >=3] (sensor frame, m) -> (x_ref, mask) [1, 1, *spec.coarse]; `tristate` also carves rays."""
     check_mode(mode)
     if mode == "tristate":
-        state = coarse_tri_state(tri_state(points, spec, max_range, voxel_version), spec)
+        state = coarse_tri_state_of_scan(points, spec, max_range, voxel_version)
     else:
         occ = coarse_occupancy(occupancy(points, spec, voxel_version), spec)
         state = np.where(occ, OCCUPIED, UNKNOWN).astype(np.uint8)
