@@ -36,7 +36,7 @@ from olsd_ros.eval import results
 from olsd_ros.eval.harness import scored_grid
 from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.sources import Truth, label_truth
-from olsd_ros.models_dir import check_model_dir, default_model_dir
+from olsd_ros.models_dir import COMPLETION_STEPS, check_model_dir, default_model_dir
 from olsd_ros.spec import KITTI
 from olsd_ros.synth.writer import SynthOptions, synthesize
 from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev
@@ -66,9 +66,11 @@ def parse_args() -> argparse.Namespace:
                         "default: the shipped models/kitti")
     parser.add_argument("--frames", type=int, default=8, help="frames to synthesize and replay")
     parser.add_argument("--gt-every", type=int, default=2, help="a ground-truth frame every n frames")
-    parser.add_argument("--steps", type=int, default=5, help="diffusion steps of each stage")
+    parser.add_argument("--steps", type=int, default=COMPLETION_STEPS, help="diffusion steps of each stage "
+                        "(default: the node's)")
     parser.add_argument("--seed", type=int, default=7, help="seed of the synthetic scene")
-    parser.add_argument("--use-labels", action="store_true", help="let the node use the scans' point labels")
+    parser.add_argument("--no-labels", action="store_true", help="the node ignores the scans' point labels "
+                        "(default: uses them, as the node does with a `label` field)")
     parser.add_argument("--startup-timeout", type=float, default=180.0, help="s for the node to come up")
     parser.add_argument("--timeout", type=float, default=300.0, help="s to wait for each scan's answer")
     return parser.parse_args()
@@ -93,9 +95,9 @@ def make_data(out: Path, frames: int, gt_every: int, seed: int) -> tuple[Path, P
 
 
 def node_env() -> dict[str, str]:
-    """This environment with the demo's DDS domain and the large-data profile; one torch thread unless
-    OMP_NUM_THREADS is set."""
-    return {"OMP_NUM_THREADS": "1", **os.environ, "ROS_DOMAIN_ID": str(DOMAIN_ID),
+    """This environment with the demo's DDS domain and the large-data profile (torch threads: its default, all
+    cores, as the node runs on a robot, unless OMP_NUM_THREADS is set)."""
+    return {**os.environ, "ROS_DOMAIN_ID": str(DOMAIN_ID),
             "FASTRTPS_DEFAULT_PROFILES_FILE": str(PROFILE), "PYTHONUNBUFFERED": "1"}
 
 
@@ -103,7 +105,7 @@ def start_node(model: Path, args: argparse.Namespace, log: Path) -> subprocess.P
     """`completion_node` as its own process, remapped to the bag's topic, logging to `log`."""
     cmd = [sys.executable, "-m", "olsd_ros.node.completion_node", "--ros-args", "-r", f"cloud_in:={CLOUD_TOPIC}",
            "-p", f"model_dir:={model}", "-p", f"structure_steps:={args.steps}", "-p", f"latent_steps:={args.steps}",
-           "-p", f"use_labels:={str(args.use_labels).lower()}"]
+           "-p", f"use_labels:={str(not args.no_labels).lower()}"]
     print(f"3/6 starting completion_node (ROS_DOMAIN_ID {DOMAIN_ID}, models {model}, log {log}) ...", flush=True)
     with open(log, "w") as f:
         return subprocess.Popen(cmd, env=node_env(), stdout=f, stderr=subprocess.STDOUT, cwd=REPO)
