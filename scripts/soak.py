@@ -31,7 +31,7 @@ import numpy as np
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
-from olsd_ros.models_dir import default_model_dir
+from olsd_ros.models_dir import COMPLETION_STEPS, default_model_dir
 
 REPO = Path(__file__).resolve().parents[1]
 PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
@@ -319,7 +319,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--tiny-dir", type=Path, default=Path("/tmp/olsd_soak_tiny"))
     parser.add_argument("--count", type=int, default=1000, help="scans to replay (the sequence loops)")
     parser.add_argument("--rate", type=float, default=10.0, help="scans per second")
-    parser.add_argument("--steps", type=int, default=10, help="structure and latent diffusion steps of the node")
+    parser.add_argument("--steps", type=int, default=COMPLETION_STEPS, help="structure and latent diffusion steps "
+                        "of the node (default: the node's)")
     parser.add_argument("--warmup", type=int, default=100, help="scans before the RSS baseline")
     parser.add_argument("--sample", type=float, default=5.0, help="seconds between RSS samples")
     parser.add_argument("--domain", type=int, default=DOMAIN_ID)
