@@ -19,6 +19,7 @@ import sys
 import threading
 import time
 import traceback
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -83,13 +84,19 @@ def resolve_device(device: str) -> str:
 
 
 def load_pipeline(model_dir: Path, device: str) -> Pipeline:
-    """The real pipeline from `model_dir`; OlsdError naming what is missing or wrong."""
+    """The real pipeline from `model_dir`; OlsdError naming what is missing or wrong.
+
+    Loaded on a short-lived thread: the first torch op of a thread creates its OpenMP team, and a team left on
+    the main (executor) thread competes with the inference worker's, measured 1.3x slower per scan (1099 vs
+    842 ms, shipped kitti models, 2 cores).
+    """
     check_model_dir(model_dir)
     try:
         from olsd_ros.pipeline import CompletionPipeline
     except ImportError as exc:
         raise OlsdError(f"the completion pipeline (olsd_ros.pipeline) cannot be imported: {exc}") from None
-    return CompletionPipeline.from_pretrained(model_dir, device=device)
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="olsd_load") as loader:
+        return loader.submit(CompletionPipeline.from_pretrained, model_dir, device=device).result()
 
 
 @dataclass(frozen=True)
