@@ -5,6 +5,7 @@ Both use the scene's shipped pipeline at the config's default setting, on the co
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -14,20 +15,28 @@ from olsd_ros.bench.config import BenchConfig
 from olsd_ros.bench.dense import sparse_vs_dense as measure_sparse_vs_dense
 from olsd_ros.bench.generation import FEATURE, generation_scores, held_out_scenes
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 
 
-def _pipeline(cfg: BenchConfig, scene: str) -> Any:
+@functools.lru_cache(maxsize=2)
+def _pipeline(models: str, scene: str, threads: int) -> Any:
+    """The scene's shipped pipeline, loaded once for both measurements."""
     from olsd_ros.pipeline import CompletionPipeline
 
-    torch.set_num_threads(cfg.threads)
-    return CompletionPipeline.from_pretrained(cfg.scene(scene).models, spec_name=scene)
+    torch.set_num_threads(threads)
+    return CompletionPipeline.from_pretrained(models, spec_name=scene)
+
+
+@functools.lru_cache(maxsize=2)
+def _held_out(data: str, sequences: tuple[str, ...], scene: str) -> np.ndarray:
+    return held_out_scenes(data, sequences, get_spec(scene))
 
 
 def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
     """MMD / KID of generated scenes at the default setting vs the held-out scenes (and the real floor)."""
-    s, pipe = cfg.scene(scene), _pipeline(cfg, scene)
-    reference = held_out_scenes(s.data, s.sequences, pipe.spec)
+    s = cfg.scene(scene)
+    pipe, reference = _pipeline(s.models, scene, cfg.threads), _held_out(s.data, s.sequences, scene)
     g = s.generation
     floor = None if g.floor_root is None else held_out_scenes(g.floor_root, g.floor_sequences, pipe.spec,
                                                               g.floor_count)
@@ -43,7 +52,7 @@ def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
 
 def sparse_vs_dense(cfg: BenchConfig, scene: str) -> dict[str, Any]:
     """One denoising step, sparse graph U-Net vs a dense U-Net of the same widths, on the held-out structures."""
-    s, pipe = cfg.scene(scene), _pipeline(cfg, scene)
-    grids = held_out_scenes(s.data, s.sequences, pipe.spec)
+    s = cfg.scene(scene)
+    pipe, grids = _pipeline(s.models, scene, cfg.threads), _held_out(s.data, s.sequences, scene)
     splits = np.stack([vz.coarse_occupancy((g > 0) & (g != IGNORE), pipe.spec) for g in grids])
     return measure_sparse_vs_dense(pipe, torch.from_numpy(splits), grids=torch.from_numpy(grids))

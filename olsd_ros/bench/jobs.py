@@ -24,10 +24,12 @@ from olsd_ros.data.atomic import atomic_path
 
 @dataclass(frozen=True)
 class Job:
-    """`key` = scene/entry/sequence; `entry` names a table row (method, input and setting)."""
+    """`key` = group/entry/sequence; `scene` the table group (a preset, or "real"); `preset` the models' scene;
+    `entry` names a table row (method, input and setting)."""
 
     key: str
     scene: str
+    preset: str
     entry: str
     input: str
     args: tuple[str, ...]           # `olsd eval` arguments after INPUT --out DIR
@@ -79,7 +81,7 @@ def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool
         for entries, limit in groups:
             for entry, args in entries.items():
                 for seq in scene.sequences:
-                    jobs.append(Job(f"{scene.name}/{_slug(entry)}/{seq}", scene.name, entry,
+                    jobs.append(Job(f"{scene.name}/{_slug(entry)}/{seq}", scene.name, scene.name, entry,
                                     str(Path(scene.data) / "sequences" / seq), (*args, *limit)))
     real = cfg.real
     if real is not None and real.scene in scenes:
@@ -87,7 +89,7 @@ def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool
         rows = scene_entries(cfg, scene, with_lmscnet[scene.name])
         for entry in ("scan+labels", f"olsd {cfg.default}+labels", "lmscnet"):
             if entry in rows:
-                jobs.append(Job(f"real/{_slug(entry)}", "real", entry, real.sequence,
+                jobs.append(Job(f"real/{_slug(entry)}", "real", scene.name, entry, real.sequence,
                                 (*rows[entry], "--accumulate", str(real.accumulate))))
     return jobs
 

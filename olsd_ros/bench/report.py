@@ -20,8 +20,7 @@ from olsd_ros.spec import get_spec
 
 def merged_row(out: Path, jobs: list[Job]) -> dict[str, Any]:
     """Summary of one table row from its jobs' report.json and job.json (missing or failed jobs are listed)."""
-    scene = "kitti" if jobs[0].scene == "real" else jobs[0].scene
-    names = get_spec(scene).taxonomy.class_names
+    names = get_spec(jobs[0].preset).taxonomy.class_names
     merged, missing, rss, rcs = None, [], [], []
     for job in jobs:
         d = job_dir(out, job)

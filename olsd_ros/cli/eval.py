@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
+
 if TYPE_CHECKING:
     from olsd_ros.eval.harness import EvalSettings
 
@@ -23,9 +25,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--model", help="model dir: with vae/, structure/, latent/ (olsd), or an "
                    "lmscnet model dir (e.g. models/kitti/lmscnet)")
     p.add_argument("--preset", default="kitti", help="scene preset of the scan baseline (olsd: the model's)")
-    p.add_argument("--structure-steps", type=int, default=3, help="DDIM steps of stage 1 (3: the node's default)")
-    p.add_argument("--latent-steps", type=int, default=3, help="DDIM steps of stage 2 (3: the node's default)")
-    p.add_argument("--mask-mode", choices=("occupied", "tristate"), default="tristate",
+    p.add_argument("--structure-steps", type=int, default=COMPLETION_STEPS,
+                   help=f"DDIM steps of stage 1 ({COMPLETION_STEPS}: the node's default)")
+    p.add_argument("--latent-steps", type=int, default=COMPLETION_STEPS,
+                   help=f"DDIM steps of stage 2 ({COMPLETION_STEPS}: the node's default)")
+    p.add_argument("--mask-mode", choices=("occupied", "tristate"), default=COMPLETION_MASK_MODE,
                    help="what the scan pins: hit cells, or also ray-carved free cells (default)")
     p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method")
     p.add_argument("--no-keep-observed", action="store_true", help="olsd with labels: do not restore the scan's "
