@@ -16,6 +16,12 @@ COMPLETION_MASK_MODE = "tristate"
 """What the scan pins in the shipped setting: hit cells and ray-carved free cells (held-out IoU 0.40 vs 0.30
 with hits only, for ~0.2 s of carving; docs/benchmark.md)."""
 
+CONDITIONING_MODES = ("auto", "learned", "blend", "both")
+"""How stage 1 uses the scan: `learned` (a scan-conditioned model takes the scan's coarse evidence as input),
+`blend` (the paper's training-free blending of the known cells), `both`; `auto`: learned where the structure
+model is scan-conditioned, else blend."""
+COMPLETION_CONDITIONING = "auto"
+
 
 def shipped_models_root() -> Path:
     """The `models/` folder: beside the package in a source checkout, else under the install prefix."""

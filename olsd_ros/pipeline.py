@@ -1,11 +1,12 @@
 """The completion pipeline (no ROS): cloud -> grid -> structure -> graph -> latents -> voxels.
 
 `CompletionPipeline.from_pretrained(model_dir)` loads `vae/`, `structure/` and `latent/` stage
-directories. `complete` runs structure diffusion blended with the scan's coarse cells, latent
-diffusion on the dual octree graph blended with the latents of the labeled input voxels, and the
-VAE decoder; `generate` is the same with nothing known; `extend` outpaints a scene shifted along x.
-Results are uint8 learning-id grids [X, Y, Z] of the spec with per-stage timings (ms). The same
-seed gives the same result on the same device.
+directories. `complete` runs structure diffusion conditioned on the scan's coarse evidence and / or blended
+with its coarse cells (`conditioning`), latent diffusion on the dual octree graph blended with the latents of
+the labeled input voxels, and the VAE decoder; then the observation is applied voxel by voxel (hit voxels
+occupied and labeled where the scan has labels, ray-carved voxels empty: grid/observation.py). `generate` is
+the same with nothing known; `extend` outpaints a scene shifted along x. Results are uint8 learning-id grids
+[X, Y, Z] of the spec with per-stage timings (ms). The same seed gives the same result on the same device.
 """
 
 from __future__ import annotations
@@ -20,14 +21,24 @@ import numpy as np
 import torch
 
 from olsd_ros.diffusion import RePaint
-from olsd_ros.errors import DataFormatError
+from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.grid.observation import enforce_observation
 from olsd_ros.latent.blend import known_latents
 from olsd_ros.latent.graphs import latent_graphs
 from olsd_ros.latent.model import LatentModel
-from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS, check_model_dir
+from olsd_ros.models_dir import (
+    COMPLETION_CONDITIONING,
+    COMPLETION_MASK_MODE,
+    COMPLETION_STEPS,
+    CONDITIONING_MODES,
+    check_model_dir,
+)
+from olsd_ros.segment.model import STAGE as SEGMENT_STAGE
+from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec, get_spec
+from olsd_ros.structure.condition import scan_features
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
@@ -42,7 +53,9 @@ from olsd_ros.vae.pretrained import load_vae
 class Completion:
     """grid: uint8 [X, Y, Z] learning ids (the first sample); observed: uint8 [X, Y, Z] the voxelized input
     (IGNORE where hit without a label); uncertainty: float32 [X, Y, Z] share of samples disagreeing with the
-    per-voxel majority (None for one sample); split_grid: bool [32, 32, 16] stage 1's structure."""
+    per-voxel majority (None for one sample); split_grid: bool [32, 32, 16] stage 1's structure;
+    visibility: uint8 [X, Y, Z] the scan's fine tri-state {UNKNOWN, FREE, OCCUPIED} that was applied (None:
+    nothing observed)."""
 
     grid: np.ndarray
     observed: np.ndarray
@@ -50,6 +63,7 @@ class Completion:
     timings_ms: dict[str, float]
     uncertainty: np.ndarray | None = None
     notes: list[str] = field(default_factory=list)
+    visibility: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -60,6 +74,8 @@ class SamplingOptions:
     repaint: RePaint | None = None
     seed: int = 0
     num_samples: int = 1
+    conditioning: str = COMPLETION_CONDITIONING
+    guidance: float = 1.0
 
 
 class _Timer:
@@ -82,19 +98,13 @@ def _majority(grids: torch.Tensor, num_classes: int) -> tuple[torch.Tensor, torc
     return mode.to(torch.uint8), 1.0 - votes.max(-1).values.float() / grids.shape[0]
 
 
-def keep_labels(grids: torch.Tensor, known: np.ndarray) -> torch.Tensor:
-    """grids uint8 [S, X, Y, Z] with every labeled voxel of known uint8 [X, Y, Z] (not 0 / IGNORE) set to it."""
-    k = torch.from_numpy(known).to(grids.device)
-    labeled = (k != 0) & (k != IGNORE)
-    return torch.where(labeled, k, grids)
-
-
 class CompletionPipeline:
     """Structure model + latent model + VAE of one scene spec, on one device."""
 
     def __init__(self, spec: SceneSpec, vae: GraphVAE, structure: StructureModel, latent: LatentModel,
-                 device: torch.device) -> None:
+                 device: torch.device, segmenter: Segmenter | None = None) -> None:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
+        self.segmenter = segmenter
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -114,7 +124,10 @@ class CompletionPipeline:
         if vae.cfg.depth_stop != 5:
             raise CheckpointError(f"{model_dir / 'vae'}: the pipeline needs a VAE with depth_stop 5 "
                                   f"(latents on stage 1's depth-5 graph), got {vae.cfg.depth_stop}")
-        return cls(spec, vae, structure, latent, dev)
+        segmenter = None
+        if (model_dir / SEGMENT_STAGE / "config.yaml").is_file():
+            segmenter = Segmenter.from_pretrained(model_dir / SEGMENT_STAGE, dev, spec.name)
+        return cls(spec, vae, structure, latent, dev, segmenter)
 
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
@@ -145,6 +158,19 @@ class CompletionPipeline:
             raise DataFormatError(f"split grid: expected {self.spec.coarse}, got {split_grid.shape}")
         return split_grid
 
+    def conditioning(self, mode: str) -> str:
+        """The stage-1 conditioning `mode` resolves to for this pipeline (learned, blend or both); OlsdError
+        when the structure model cannot do it."""
+        if mode not in CONDITIONING_MODES:
+            raise OlsdError(f"unknown conditioning {mode!r}; choose one of {CONDITIONING_MODES}")
+        if mode == "auto":
+            return "learned" if self.structure.conditional else "blend"
+        if mode != "blend" and not self.structure.conditional:
+            raise OlsdError(f"conditioning {mode!r} needs a scan-conditioned structure model, but this one was "
+                            "trained without condition channels (model.condition empty): use conditioning 'blend' "
+                            "or retrain stage 1 with olsd_ros/configs/structure_kitti_cond.yaml")
+        return mode
+
     def _generator(self, seed: int) -> torch.Generator:
         return torch.Generator(device=self.device).manual_seed(seed)
 
@@ -155,17 +181,25 @@ class CompletionPipeline:
         return self.vae.to_grid(decoded, (b, *self.spec.grid))
 
     def _run(self, state: np.ndarray | None, known_grid: np.ndarray | None, opts: SamplingOptions,
-             timer: _Timer) -> tuple[torch.Tensor, torch.Tensor]:
+             timer: _Timer, features: np.ndarray | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """(grids uint8 [S, X, Y, Z], split grids bool [S, 32, 32, 16]) given a coarse tri-state (None: nothing
-        known) and a known semantic grid for the latent blending (None: no semantics known)."""
+        known), a known semantic grid for the latent blending (None: no semantics known) and the scan features
+        float32 [K, 32, 32, 16] of a learned conditioning."""
         gen = self._generator(opts.seed)
+        mode = self.conditioning(opts.conditioning)
         with timer("structure"):
-            if state is None:
+            if state is None and features is None:
                 split = self.structure.generate(opts.num_samples, opts.structure_steps, gen)
             else:
-                x_ref, mask = condition_from_state(state, opts.mask_mode)
+                x_ref = mask = cond = None
+                if mode in ("blend", "both") and state is not None:
+                    x_ref, mask = condition_from_state(state, opts.mask_mode)
+                if mode in ("learned", "both") and features is not None:
+                    cond = torch.from_numpy(features)[None]
                 split = self.structure.complete(x_ref, mask, opts.structure_steps, opts.repaint, gen,
-                                                batch=opts.num_samples)
+                                                batch=opts.num_samples, cond=cond, guidance=opts.guidance)
+                if state is not None:  # a cell holding a hit is occupied, whatever the model says
+                    split = split | torch.from_numpy(state == carving.OCCUPIED).to(split.device)
         tri = state if state is not None and opts.mask_mode == "tristate" else None
         return self._semantics(split, known_grid, tri, opts, timer, gen), split
 
@@ -202,17 +236,28 @@ class CompletionPipeline:
                  structure_steps: int = COMPLETION_STEPS, latent_steps: int = COMPLETION_STEPS,
                  mask_mode: str = COMPLETION_MASK_MODE, seed: int = 0, repaint: RePaint | None = None,
                  num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True,
-                 structure: np.ndarray | None = None) -> Completion:
+                 structure: np.ndarray | None = None, conditioning: str = COMPLETION_CONDITIONING,
+                 guidance: float = 1.0, segment: bool = True) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
-        With labels, the labeled voxels are encoded by the VAE and anchor the latents at observed nodes, and
-        (keep_observed) the decoded grids keep the observed label at every labeled voxel of the scan;
-        a scan with no point inside the volume degrades to generation (and says so in `notes`).
+        Stage 1 is conditioned on the scan's coarse evidence and / or blended with its coarse cells
+        (`conditioning`: auto, learned, blend, both; `guidance` != 1: classifier-free guidance of a learned
+        conditioning). With labels, the labeled voxels are encoded by the VAE and anchor the latents at
+        observed nodes; without, the segmentation front end (`segment/`, if the model dir has one and `segment`)
+        labels the hit voxels first and those labels take the same path. keep_observed (the default; off only
+        for ablations) applies the observation to the decoded grids: every hit voxel occupied (with its label
+        where known, else a class the prediction gives nearby), every voxel carved by the scan's rays
+        (mask_mode tristate) empty. A scan with no point inside the volume degrades to generation (and says so
+        in `notes`).
         structure: bool [32, 32, 16] a given coarse occupancy (e.g. the ground truth's, the paper's semantic
         completion protocol) replaces stage 1.
         """
         t0, notes = time.perf_counter(), []
-        opts = SamplingOptions(structure_steps, latent_steps, check_mode(mask_mode), repaint, seed, num_samples)
+        opts = SamplingOptions(structure_steps, latent_steps, check_mode(mask_mode), repaint, seed, num_samples,
+                               conditioning, guidance)
+        mode = self.conditioning(conditioning)
+        if conditioning == "auto" and mode == "blend":
+            notes.append("structure model not scan-conditioned: stage 1 blends the scan's coarse cells")
         timer = _Timer(self.device)
         with timer("voxelize"):
             pts, labels = self._points(points, labels, max_range, notes)
@@ -220,24 +265,34 @@ class CompletionPipeline:
                 observed = vz.occupancy(pts, self.spec).astype(np.uint8) * IGNORE
             else:
                 observed = vz.semantic_grid(pts, labels, self.spec)
-            if opts.mask_mode == "tristate":
-                state = carving.coarse_tri_state_of_scan(pts, self.spec, max_range)
-            else:
-                occ = vz.coarse_occupancy(observed > 0, self.spec)
-                state = np.where(occ, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8)
+        with timer("carve"):
+            tristate, learned = opts.mask_mode == "tristate", mode in ("learned", "both")
+            carved = carving.coarse_tri_state_of_scan(pts, self.spec, max_range) if tristate or learned else None
+            hits = np.where(vz.coarse_occupancy(observed > 0, self.spec), carving.OCCUPIED, carving.UNKNOWN)
+            state = carved if tristate else hits.astype(np.uint8)
+            features = scan_features(pts, self.spec, max_range, carved) if learned else None
+            fine = (carving.fine_tri_state(pts, self.spec, max_range) if tristate else
+                    np.where(observed > 0, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8))
         if not (observed > 0).any():
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
             grids, split = self._run(None, None, opts, timer)
             return self._finish(grids, split, observed, timer, notes, t0)
-        known = observed if labels is not None and ((observed > 0) & (observed != IGNORE)).any() else None
+        if labels is None and segment and self.segmenter is not None:
+            with timer("segment"):
+                observed = self.segmenter.label_hits(observed > 0)
+            notes.append("hit voxels labeled by the segmentation front end (the scan has no labels)")
+        known = observed if ((observed > 0) & (observed != IGNORE)).any() else None
         if structure is None:
-            grids, split = self._run(state, known, opts, timer)
+            grids, split = self._run(state, known, opts, timer, features)
         else:
             split = torch.from_numpy(self._checked_structure(structure))[None].expand(num_samples, -1, -1, -1)
             grids = self._semantics(split, known, None, opts, timer, self._generator(seed))
-        if keep_observed and known is not None:
-            grids = keep_labels(grids, known)
-        return self._finish(grids, split, observed, timer, notes, t0)
+        if keep_observed:
+            with timer("observe"):
+                grids = enforce_observation(grids, fine, known)
+        result = self._finish(grids, split, observed, timer, notes, t0)
+        result.visibility = fine
+        return result
 
     @torch.no_grad()
     def complete_semantics(self, split_grid: np.ndarray, known_grid: np.ndarray | None = None,
@@ -281,6 +336,13 @@ class CompletionPipeline:
         cells = shift // step
         state = np.where(occ, carving.OCCUPIED, carving.FREE).astype(np.uint8)
         state[self.spec.coarse[0] - cells:] = carving.UNKNOWN
-        opts = SamplingOptions(structure_steps, latent_steps, "tristate", repaint, seed, num_samples)
+        opts = SamplingOptions(structure_steps, latent_steps, "tristate", repaint, seed, num_samples,
+                               conditioning="blend")
         grids, split = self._run(state, known, opts, timer)
-        return self._finish(grids, split, known, timer, [f"shifted by {shift} voxels along x"], t0)
+        fine = np.where(known == 0, carving.FREE, np.where(known == IGNORE, carving.UNKNOWN, carving.OCCUPIED))
+        fine = fine.astype(np.uint8)
+        fine[scene.shape[0] - shift:] = carving.UNKNOWN
+        grids = enforce_observation(grids, fine, known)
+        result = self._finish(grids, split, known, timer, [f"shifted by {shift} voxels along x"], t0)
+        result.visibility = fine
+        return result

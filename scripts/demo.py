@@ -1,7 +1,8 @@
 """`make demo`: online semantic scene completion end to end, with the node as its own process over real DDS.
 
-1 synthesize a short KITTI-like sequence with ground truth -> 2 write it as a ROS 2 bag (mcap, point labels
-included) -> 3 start `completion_node` as a separate process -> 4 replay the bag's scans into it, one at a
+1 synthesize a short KITTI-like sequence with ground truth -> 2 write it as a ROS 2 bag (mcap; x, y, z,
+intensity as a LiDAR driver gives, no label field unless --with-labels) -> 3 start `completion_node` as a
+separate process -> 4 replay the bag's scans into it, one at a
 time (publish, re-send until the node has it, wait for its ~/completed_map) -> 5 record the answers in a
 results bag (mcap) and score every answered frame with ground truth (official SSC metric: IoU, mIoU) ->
 6 bird's-eye pictures (input | prediction | truth) -> stop the node with SIGINT and check it exits 0.
@@ -69,8 +70,8 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--steps", type=int, default=COMPLETION_STEPS, help="diffusion steps of each stage "
                         "(default: the node's)")
     parser.add_argument("--seed", type=int, default=7, help="seed of the synthetic scene")
-    parser.add_argument("--no-labels", action="store_true", help="the node ignores the scans' point labels "
-                        "(default: uses them, as the node does with a `label` field)")
+    parser.add_argument("--with-labels", action="store_true", help="oracle: write the dataset's point labels into "
+                        "the bag as a `label` field, which the node then uses (real drivers give none)")
     parser.add_argument("--startup-timeout", type=float, default=180.0, help="s for the node to come up")
     parser.add_argument("--timeout", type=float, default=300.0, help="s to wait for each scan's answer")
     return parser.parse_args()
@@ -86,12 +87,13 @@ def model_dir_of(arg: Path | None) -> Path:
         sys.exit(f"demo: {exc}{hint}")
 
 
-def make_data(out: Path, frames: int, gt_every: int, seed: int) -> tuple[Path, Path]:
-    """Synthesize the sequence and write it as an mcap bag with point labels; returns (sequence, bag)."""
+def make_data(out: Path, frames: int, gt_every: int, seed: int, with_labels: bool) -> tuple[Path, Path]:
+    """Synthesize the sequence and write it as an mcap bag (point labels only `with_labels`); returns
+    (sequence, bag)."""
     print(f"1/6 synthesizing {frames} KITTI-like frames (seed {seed}, ground truth every {gt_every}) ...", flush=True)
     (seq,) = synthesize(out / "synth", seed, 1, SynthOptions("kitti", frames, gt_every), progress=False)
     print("2/6 writing the ROS 2 bag (mcap) ...", flush=True)
-    return seq, write_kitti_bag(seq, out / "bag", storage="mcap", with_labels=True, progress=False)
+    return seq, write_kitti_bag(seq, out / "bag", storage="mcap", with_labels=with_labels, progress=False)
 
 
 def node_env() -> dict[str, str]:
@@ -105,7 +107,7 @@ def start_node(model: Path, args: argparse.Namespace, log: Path) -> subprocess.P
     """`completion_node` as its own process, remapped to the bag's topic, logging to `log`."""
     cmd = [sys.executable, "-m", "olsd_ros.node.completion_node", "--ros-args", "-r", f"cloud_in:={CLOUD_TOPIC}",
            "-p", f"model_dir:={model}", "-p", f"structure_steps:={args.steps}", "-p", f"latent_steps:={args.steps}",
-           "-p", f"use_labels:={str(not args.no_labels).lower()}"]
+           "-p", f"use_labels:={str(args.with_labels).lower()}"]
     print(f"3/6 starting completion_node (ROS_DOMAIN_ID {DOMAIN_ID}, models {model}, log {log}) ...", flush=True)
     with open(log, "w") as f:
         return subprocess.Popen(cmd, env=node_env(), stdout=f, stderr=subprocess.STDOUT, cwd=REPO)
@@ -297,7 +299,8 @@ def replay(feeder: Feeder, clouds: list[CloudFrame], reader: SequenceReader, out
     return rows, total, answered
 
 
-def summarize(rows: list[dict[str, Any]], total: SSCConfusion, diagnostics: dict[str, str]) -> dict[str, Any]:
+def summarize(rows: list[dict[str, Any]], total: SSCConfusion, diagnostics: dict[str, str],
+              with_labels: bool) -> dict[str, Any]:
     """Print and return the overall figures."""
     latencies = [r["latency_ms"] for r in rows if r["latency_ms"] is not None]
     scored = any(r["iou"] is not None for r in rows)
@@ -306,18 +309,20 @@ def summarize(rows: list[dict[str, Any]], total: SSCConfusion, diagnostics: dict
                "median_latency_ms": float(np.median(latencies)) if latencies else None,
                "node_queue_drops": int(diagnostics.get("queue drops", 0)),
                "node_errors": int(diagnostics.get("pipeline errors", 0)),
-               "iou": overall.get("iou_completion"), "miou": overall.get("miou"), "frames": rows}
+               "iou": overall.get("iou_completion"), "miou": overall.get("miou"), "with_labels": with_labels,
+               "frames": rows}
     median = "-" if summary["median_latency_ms"] is None else f"{summary['median_latency_ms']:.0f} ms"
     print(f"    answered {summary['answered']}/{summary['scans']}, median latency {median}, node queue drops "
           f"{summary['node_queue_drops']}, pipeline errors {summary['node_errors']}")
-    print(f"    overall (frames with ground truth): IoU {fmt(summary['iou'])}, mIoU {fmt(summary['miou'])}")
+    source = "oracle: the dataset's point labels fed in" if summary.get("with_labels") else "geometry only"
+    print(f"    overall (frames with ground truth; {source}): IoU {fmt(summary['iou'])}, mIoU {fmt(summary['miou'])}")
     return summary
 
 
 def run(args: argparse.Namespace, model: Path) -> int:
     """The demo; 0 when every scan was answered and the node exited 0 on SIGINT."""
     out = args.out.resolve()
-    seq, bag = make_data(out, args.frames, args.gt_every, args.seed)
+    seq, bag = make_data(out, args.frames, args.gt_every, args.seed, args.with_labels)
     clouds, reader = list(read_clouds(bag)), SequenceReader(seq, KITTI.grid)
     proc = start_node(model, args, out / "node.log")
     feeder = None
@@ -330,7 +335,7 @@ def run(args: argparse.Namespace, model: Path) -> int:
         print("5/6 writing the results bag ...", flush=True)
         results_bag = write_results_bag(out, answered, feeder.markers)
         print("6/6 summary")
-        summary = summarize(rows, total, feeder.diagnostics)
+        summary = summarize(rows, total, feeder.diagnostics, args.with_labels)
     finally:
         if feeder is not None:
             feeder.close()

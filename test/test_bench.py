@@ -45,20 +45,27 @@ def first_run(setup) -> tuple[Path, dict]:
 def test_rows_tables_and_pictures(first_run):
     out, bench = first_run
     rows = bench["rows"]["kitti"]
-    assert list(rows) == ["scan+labels", "olsd fast", "olsd fast+labels", "olsd slow+labels",
-                          "olsd fast+labels, hits only", "gt-structure: olsd fast+labels", "gt-structure: scan+labels",
-                          "steps 1", "steps 3"]
+    assert list(rows) == ["olsd fast", "olsd fast, blend", "olsd fast, both", "olsd fast, guidance 2",
+                          "olsd fast, no front end", "olsd slow",
+                          "olsd fast, hits only", "scan alone", "oracle labels: olsd fast+labels",
+                          "oracle labels: scan+labels", "oracle structure: olsd fast+labels",
+                          "oracle structure: scan+labels", "steps 1", "steps 3"]
     assert any("lmscnet baseline is skipped" in n for n in bench["notes"])  # no lmscnet/ in the tiny models
     for name, r in rows.items():
         assert r["exit_codes"] == [0] and not r["missing_jobs"], name
         assert r["peak_rss_mib"] > 50  # a python + numpy child at least
         assert r["frames"] == (1 if name.startswith("steps") else 2) and r["failed"] == 0
-        assert 0.0 <= r["iou"] <= 1.0 and 0.0 <= r["miou"] <= 1.0
-    assert rows["scan+labels"]["precision"] == pytest.approx(1.0)  # the scan's own voxels are all in its GT
-    assert "structure" in rows["olsd fast+labels"]["stages_ms"]
-    assert "structure" not in rows["gt-structure: olsd fast+labels"]["stages_ms"]
+        assert 0.0 <= r["iou"] <= 1.0 and (r["miou"] is None) == (name == "scan alone")
+    assert rows["oracle labels: scan+labels"]["precision"] == pytest.approx(1.0)  # the scan's voxels are in its GT
+    assert rows["scan alone"]["iou"] == pytest.approx(rows["oracle labels: scan+labels"]["iou"])  # same voxels
+    # what the scan saw: olsd keeps every hit, so it recalls all of the scan's own voxels and more
+    assert rows["olsd fast"]["recall"] >= rows["scan alone"]["recall"]
+    assert rows["scan alone"]["observed"]["iou"] > rows["scan alone"]["unobserved"]["iou"]
+    assert "structure" in rows["oracle labels: olsd fast+labels"]["stages_ms"]
+    assert "structure" not in rows["oracle structure: olsd fast+labels"]["stages_ms"]
     md = (out / "bench.md").read_text()
-    assert "| olsd slow+labels | 2 (0) |" in md and "Per-class IoU %" in md and "| kitti | latent |" in md
+    assert "| olsd slow | 2 (0) |" in md and "Per-class IoU %" in md and "| kitti | latent |" in md
+    assert "unobserved IoU / mIoU %" in md
     assert bench["model_sizes"]["kitti"]["vae"]["params"] > 0
     assert json.loads((out / "bench.json").read_text())["rows"] == bench["rows"]
     assert bench["pictures"]["kitti"] == str(out / "kitti_grid.png") and (out / "kitti_grid.png").stat().st_size
@@ -77,7 +84,7 @@ def test_resume_reruns_only_unfinished_jobs_and_refuses_mixing(setup, first_run)
     again = benchmark(cfg, str(path), out, ("kitti",), resume=True, extras=False, progress=False)
     assert {j.key: (J.job_dir(out, j) / "job.json").stat().st_mtime_ns for j in jobs if j != interrupted} == stamps
     assert (J.job_dir(out, interrupted) / "job.json").is_file()
-    assert again["rows"]["kitti"]["olsd fast+labels"]["iou"] == bench["rows"]["kitti"]["olsd fast+labels"]["iou"]
+    assert again["rows"]["kitti"]["olsd fast"]["iou"] == bench["rows"]["kitti"]["olsd fast"]["iou"]
 
 
 def test_missing_model_or_data_is_named(setup, tmp_path):

@@ -95,3 +95,18 @@ def test_peak_rss_during_sees_a_200_mb_allocation():
     assert mib >= 150
     _, idle = peak_rss_during(lambda: None)
     assert idle < 50
+
+
+def test_ground_coverage_and_class_share_distance_known_values():
+    from olsd_ros.bench.generation import ground_coverage, readable_stats
+
+    a = np.zeros((1, 4, 4, 10), np.uint8)
+    a[0, :2, :, 3] = 9          # half the columns have a floor at layer 3 (the lowest occupied)
+    a[0, 3, 3, 8] = 1           # a voxel 1 m (5 layers of 0.2 m) above it: outside the lowest metre
+    assert ground_coverage(a, 0.2) == pytest.approx(0.5)
+    b = np.zeros_like(a)
+    b[0, :, :, 0] = 9           # a full floor
+    stats = readable_stats(a, b, 20, 0.2)
+    assert stats["ground_coverage_reference"] == pytest.approx(1.0)
+    assert stats["class_share_tv"] == pytest.approx(1 / 9)  # a: 8/9 road + 1/9 car, b: all road
+    assert ground_coverage(np.zeros_like(a), 0.2) == 0.0

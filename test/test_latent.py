@@ -33,7 +33,7 @@ from olsd_ros.latent import (
 from olsd_ros.latent.graphs import find_rows, node_keys
 from olsd_ros.octree import Octree, dual_graph, occupancy_pyramid
 from olsd_ros.spec import KITTI
-from olsd_ros.structure.task import split_signal
+from olsd_ros.structure.dataset import split_signal
 from olsd_ros.train.checkpoint import load_model, save_model
 from olsd_ros.vae.pretrained import load_vae
 

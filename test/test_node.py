@@ -58,8 +58,10 @@ class EchoPipeline:
         self.fail_next = False
 
     def complete(self, points, labels=None, structure_steps=COMPLETION_STEPS, latent_steps=COMPLETION_STEPS,
-                 mask_mode=COMPLETION_MASK_MODE, seed=0):
-        self.calls.append(dict(n=len(points), labels=labels, structure_steps=structure_steps, mask_mode=mask_mode))
+                 mask_mode=COMPLETION_MASK_MODE, seed=0, max_range=80.0, conditioning="auto", guidance=1.0,
+                 segment=True):
+        self.calls.append(dict(n=len(points), labels=labels, structure_steps=structure_steps, mask_mode=mask_mode,
+                               max_range=max_range, conditioning=conditioning, guidance=guidance))
         if self.fail_next:
             self.fail_next = False
             raise RuntimeError("injected pipeline failure")
@@ -69,6 +71,11 @@ class EchoPipeline:
             observed = semantic_grid(points, labels, self.spec)
         grid = np.where(observed == IGNORE, np.uint8(BUILDING), observed)
         return FakeCompletion(grid, observed, {"voxelize": 1.0, "total": 2.0})
+
+    def conditioning(self, mode):
+        if mode not in ("auto", "blend"):
+            raise OlsdError(f"conditioning {mode!r} needs a scan-conditioned structure model (test double)")
+        return "blend"
 
 
 def ros_cloud(cloud: pc2.PointCloud, frame_id: str = "velodyne", sec: int = 0):
@@ -407,8 +414,15 @@ def test_runtime_parameter_changes_are_validated(harness):
     assert not node.set_parameters([Parameter("structure_steps", value=2.5)])[0].successful
     assert all(r.successful for r in node.set_parameters([Parameter("structure_steps", value=4),
                                                           Parameter("mask_mode", value="occupied")]))
+    refused = node.set_parameters([Parameter("conditioning", value="learned")])[0]
+    assert not refused.successful and "scan-conditioned" in refused.reason
     harness.send_until(ros_cloud(valid_cloud(), "velodyne", 300), lambda: harness.answer(300) is not None)
-    assert harness.pipeline.calls[-1]["structure_steps"] == 4 and harness.pipeline.calls[-1]["mask_mode"] == "occupied"
+    call = harness.pipeline.calls[-1]
+    assert call["structure_steps"] == 4 and call["mask_mode"] == "occupied" and call["conditioning"] == "auto"
+    assert call["max_range"] == np.inf  # max_range:=0 is "no limit" all the way to the ray carving
+    assert node.set_parameters([Parameter("max_range", value=120.0), Parameter("guidance", value=2.0)])[0].successful
+    harness.send_until(ros_cloud(valid_cloud(), "velodyne", 301), lambda: harness.answer(301) is not None)
+    assert harness.pipeline.calls[-1]["max_range"] == 120.0 and harness.pipeline.calls[-1]["guidance"] == 2.0
 
 
 def test_reset_clears_outputs_and_counters(harness):
@@ -434,6 +448,9 @@ def test_bad_start_up_parameters_and_wrong_models_fail_fast(ros_context):
     with pytest.raises(OlsdError, match="mask_mode must be one of occupied, tristate"):
         CompletionNode(lambda m, d: EchoPipeline(), context=ros_context, namespace=NAMESPACE + "_bad",
                        parameter_overrides=[Parameter("mask_mode", value="everything")])
+    with pytest.raises(OlsdError, match="needs a scan-conditioned structure model"):
+        CompletionNode(lambda m, d: EchoPipeline(), context=ros_context, namespace=NAMESPACE + "_bad",
+                       parameter_overrides=[Parameter("conditioning", value="both")])
     with pytest.raises(OlsdError, match="for scene 'indoor'"):
         CompletionNode(lambda m, d: EchoPipeline(get_spec("indoor")), context=ros_context,
                        namespace=NAMESPACE + "_bad")
@@ -451,7 +468,8 @@ def test_main_exits_1_naming_the_missing_stages():
 def test_main_serves_until_sigint_then_exits_0():
     env = {**os.environ, "FASTRTPS_DEFAULT_PROFILES_FILE": str(PROFILE), "ROS_DOMAIN_ID": str(DOMAIN_ID)}
     code = ("import sys, types; import olsd_ros.node.completion_node as c; "
-            "c.load_pipeline = lambda model_dir, device: types.SimpleNamespace(spec=c.get_spec('kitti')); "
+            "c.load_pipeline = lambda model_dir, device: types.SimpleNamespace(spec=c.get_spec('kitti'), "
+            "conditioning=lambda mode: 'blend'); "
             f"sys.exit(c.main(['--ros-args', '-r', '__ns:={NAMESPACE}_main']))")
     proc = subprocess.Popen([sys.executable, "-c", code], env=env, stderr=subprocess.PIPE, text=True)
     lines: list[str] = []

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import torch
 
 from olsd_ros.cli.main import main
 from olsd_ros.data import semantickitti as sk
@@ -12,7 +11,7 @@ from olsd_ros.grid import voxelize as vz
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
 
-STAGES = {"voxelize", "structure", "graph", "latent", "decode", "total"}
+STAGES = {"voxelize", "carve", "structure", "graph", "latent", "decode", "observe", "total"}
 
 
 @pytest.fixture(scope="module")
@@ -46,9 +45,10 @@ def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
     assert unlabeled.split_grid[observed_cells].all() and (unlabeled.observed[unlabeled.observed > 0] == 255).all()
 
 
-def test_tristate_keeps_carved_cells_free(pipeline, scan):
+@pytest.mark.parametrize("conditioning", ["blend", "both"])
+def test_tristate_blending_keeps_carved_cells_free(pipeline, scan, conditioning):
     points, labels = scan
-    result = pipeline.complete(points, labels, 3, 3, mask_mode="tristate", seed=0)
+    result = pipeline.complete(points, labels, 3, 3, mask_mode="tristate", seed=0, conditioning=conditioning)
     state = carving.coarse_tri_state_of_scan(points, KITTI)
     assert not result.split_grid[state == carving.FREE].any()
     assert result.split_grid[state == carving.OCCUPIED].all()
@@ -124,16 +124,3 @@ def test_semantics_on_a_given_structure(pipeline, scan):
     assert set(result.timings_ms) == {"graph", "latent", "decode", "total"}
     with pytest.raises(DataFormatError, match="split grid"):
         pipeline.complete_semantics(np.zeros((4, 4, 4), dtype=bool))
-
-
-def test_keep_labels_restores_only_labeled_voxels():
-    from olsd_ros.pipeline import keep_labels
-
-    grids = torch.zeros(2, 4, 4, 2, dtype=torch.uint8)
-    grids[:, 0, 0, 0] = 9
-    known = np.zeros((4, 4, 2), dtype=np.uint8)
-    known[1, 1, 1], known[0, 0, 0], known[2, 2, 0] = 3, 255, 0
-    out = keep_labels(grids, known)
-    assert (out[:, 1, 1, 1] == 3).all()          # labeled: restored
-    assert (out[:, 0, 0, 0] == 9).all()          # hit without label: the prediction stays
-    assert int((out != grids).sum()) == 2        # nothing else changed

@@ -12,7 +12,8 @@ from olsd_ros.diffusion import RePaint
 from olsd_ros.grid.voxelize import coarse_occupancy
 from olsd_ros.spec import KITTI
 from olsd_ros.structure import StructureModel, StructureUNet, scan_condition
-from olsd_ros.structure.task import StructureTask, split_signal
+from olsd_ros.structure.dataset import split_signal
+from olsd_ros.structure.task import StructureTask
 from olsd_ros.train.config import ConfigError, load_config
 from olsd_ros.train.trainer import Trainer
 

@@ -13,8 +13,9 @@ from olsd_ros.cli.main import main
 CONFIGS = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs"
 
 
-def _train(stage: str, tmp: Path, data: dict, steps: int | None = None) -> Path:
-    cfg = yaml.safe_load((CONFIGS / f"{stage}_tiny.yaml").read_text())
+def _train(stage: str, tmp: Path, data: dict, steps: int | None = None, config: str | None = None) -> Path:
+    tmp.mkdir(parents=True, exist_ok=True)
+    cfg = yaml.safe_load((CONFIGS / f"{config or stage + '_tiny'}.yaml").read_text())
     cfg["out"], cfg["data"] = str(tmp / stage), data
     if steps is not None:
         cfg["train"].update(steps=steps, eval_every=steps, ckpt_every=steps)
@@ -25,13 +26,18 @@ def _train(stage: str, tmp: Path, data: dict, steps: int | None = None) -> Path:
 
 
 def tiny_model_dir(tmp: Path) -> Path:
-    """tmp/models/{vae,structure,latent}: tiny models trained a few steps on toy sequences 00 and 01."""
-    data = write_toy_sequences(tmp / "data", {"00": 4, "01": 2})
+    """tmp/models/{vae,structure,latent}: tiny models trained a few steps on toy sequences 00 and 01, the
+    structure model scan-conditioned, with a segmentation front end; tmp/models_blend: an unconditional structure
+    model and no front end (a model dir from before scan conditioning)."""
+    data = write_toy_sequences(tmp / "data", {"00": 4, "01": 2}, scans=True)
     split = {"root": str(data), "train_sequences": ["00"], "val_sequences": ["01"]}
     vae = _train("vae", tmp, split, steps=10)
     structure = _train("structure", tmp, split)
+    conditional = _train("structure", tmp / "cond", split, config="structure_tiny_cond")
     latent = _train("latent", tmp, {**split, "vae": str(vae), "cache": str(tmp / "cache")})
-    models = tmp / "models"
+    segment = _train("segment", tmp, split)
+    for name, src in (("vae", vae), ("structure", conditional), ("latent", latent), ("segment", segment)):
+        shutil.copytree(src, tmp / "models" / name)
     for name, src in (("vae", vae), ("structure", structure), ("latent", latent)):
-        shutil.copytree(src, models / name)
-    return models
+        shutil.copytree(src, tmp / "models_blend" / name)
+    return tmp / "models"

@@ -132,6 +132,36 @@ def generate_scenes(pipeline: CompletionPipeline, samples: int, structure_steps:
     return np.stack(grids), timings
 
 
+def ground_coverage(grids: np.ndarray, voxel_size: float, height_m: float = 1.0) -> float:
+    """Share of (x, y) columns of grids uint8 [N, X, Y, Z] with an occupied voxel in the lowest `height_m` metres
+    above each scene's lowest occupied layer (a street or a room has a floor almost everywhere)."""
+    occupied = (grids != 0) & (grids != IGNORE)
+    shares = []
+    for occ in occupied:
+        layers = np.flatnonzero(occ.any(axis=(0, 1)))
+        if not layers.size:
+            shares.append(0.0)
+            continue
+        low = layers[0]
+        shares.append(float(occ[:, :, low:low + max(1, round(height_m / voxel_size))].any(axis=2).mean()))
+    return float(np.mean(shares))
+
+
+def class_shares(grids: np.ndarray, num_classes: int) -> np.ndarray:
+    """float64 [C-1]: share of each class 1..C-1 among the occupied voxels of grids uint8 [N, X, Y, Z]."""
+    labels = grids[(grids != 0) & (grids != IGNORE)].astype(np.int64)
+    counts = np.bincount(labels, minlength=num_classes)[1:num_classes].astype(np.float64)
+    return counts / max(counts.sum(), 1.0)
+
+
+def readable_stats(generated: np.ndarray, reference: np.ndarray, num_classes: int,
+                   voxel_size: float) -> dict[str, float]:
+    """Ground coverage of both sets and the total-variation distance of their class shares (0 = same mix)."""
+    tv = 0.5 * float(np.abs(class_shares(generated, num_classes) - class_shares(reference, num_classes)).sum())
+    return {"ground_coverage": ground_coverage(generated, voxel_size),
+            "ground_coverage_reference": ground_coverage(reference, voxel_size), "class_share_tv": tv}
+
+
 def score_scenes(vae: GraphVAE, generated: np.ndarray, reference: np.ndarray, floor: np.ndarray | None = None,
                  kid_subsets: int = 100, seed: int = 0) -> dict[str, Any]:
     """MMD / KID of any method's scenes uint8 [M, X, Y, Z] vs reference [R, X, Y, Z] (learning ids) on the
@@ -156,6 +186,7 @@ def generation_scores(pipeline: CompletionPipeline, reference: np.ndarray, sampl
     grids, timings = generate_scenes(pipeline, samples, structure_steps, latent_steps, seed, progress)
     stage_ms = {k: float(np.mean([t[k] for t in timings])) for k in timings[0]}
     return {**score_scenes(pipeline.vae, grids, reference, floor, kid_subsets, seed),
+            **readable_stats(grids, reference, pipeline.spec.num_classes, pipeline.spec.voxel_size),
             "ms_per_scene": stage_ms["total"], "stage_ms": stage_ms, "structure_steps": structure_steps,
             "latent_steps": latent_steps}
 

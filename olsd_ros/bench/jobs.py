@@ -18,6 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from olsd_ros.bench.config import BenchConfig, Scene, Setting
 from olsd_ros.data.atomic import atomic_path
 
@@ -43,32 +45,46 @@ def _olsd(scene: Scene, setting: Setting, *extra: str) -> tuple[str, ...]:
             "--latent-steps", str(setting.latent_steps), *extra)
 
 
+def _conditional(scene: Scene) -> bool:
+    """Whether the scene's structure model is scan-conditioned (its config names condition channels)."""
+    config = Path(scene.models) / "structure" / "config.yaml"
+    return config.is_file() and bool((yaml.safe_load(config.read_text()).get("model") or {}).get("condition"))
+
+
 def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[str, tuple[str, ...]]:
-    """Table rows of a scene -> their `olsd eval` arguments (without input / out / frames)."""
+    """Table rows of a scene -> their `olsd eval` arguments (without input / out / frames): geometry-only rows
+    first (what a LiDAR driver gives), then the rows fed the dataset's point labels ("oracle labels") and the
+    ground-truth structure ("oracle structure")."""
     default, quality = cfg.settings[cfg.default], cfg.settings[cfg.quality]
     seed = ("--seed", str(cfg.seed))
-    rows: dict[str, tuple[str, ...]] = {
-        "scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels"),
-        f"olsd {cfg.default}": (*_olsd(scene, default), *seed),
-        f"olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels"), *seed),
-        f"olsd {cfg.quality}+labels": (*_olsd(scene, quality, "--use-labels"), *seed),
-        f"olsd {cfg.default}+labels, hits only": (*_olsd(scene, default, "--use-labels", "--mask-mode", "occupied"),
-                                                 *seed),
-        f"gt-structure: olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels", "--structure", "truth"),
-                                                     *seed),
-        "gt-structure: scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels",
-                                      "--structure", "truth"),
-    }
+    rows: dict[str, tuple[str, ...]] = {f"olsd {cfg.default}": (*_olsd(scene, default), *seed)}
+    if _conditional(scene):
+        rows[f"olsd {cfg.default}, blend"] = (*_olsd(scene, default, "--conditioning", "blend"), *seed)
+        rows[f"olsd {cfg.default}, both"] = (*_olsd(scene, default, "--conditioning", "both"), *seed)
+        rows[f"olsd {cfg.default}, guidance 2"] = (*_olsd(scene, default, "--guidance", "2"), *seed)
+    if (Path(scene.models) / "segment" / "config.yaml").is_file():
+        rows[f"olsd {cfg.default}, no front end"] = (*_olsd(scene, default, "--no-segment"), *seed)
+    rows[f"olsd {cfg.quality}"] = (*_olsd(scene, quality), *seed)
+    rows[f"olsd {cfg.default}, hits only"] = (*_olsd(scene, default, "--mask-mode", "occupied"), *seed)
+    rows["scan alone"] = ("--method", "scan", "--preset", scene.name)
     if with_lmscnet:
         rows["lmscnet"] = ("--method", "lmscnet", "--model", scene.lmscnet)
-        rows["gt-structure: lmscnet"] = ("--method", "lmscnet", "--model", scene.lmscnet, "--structure", "truth")
+    rows.update({
+        f"oracle labels: olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels"), *seed),
+        "oracle labels: scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels"),
+        f"oracle structure: olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels", "--structure",
+                                                                "truth"), *seed),
+        "oracle structure: scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels",
+                                          "--structure", "truth"),
+    })
+    if with_lmscnet:
+        rows["oracle structure: lmscnet"] = ("--method", "lmscnet", "--model", scene.lmscnet, "--structure", "truth")
     return rows
 
 
 def sweep_entries(cfg: BenchConfig, scene: Scene) -> dict[str, tuple[str, ...]]:
-    """The steps sweep: olsd+labels with both stages at each DDIM step count."""
-    return {f"steps {n}": (*_olsd(scene, Setting(n, n), "--use-labels"), "--seed", str(cfg.seed))
-            for n in cfg.steps_sweep}
+    """The steps sweep: olsd (geometry only) with both stages at each DDIM step count."""
+    return {f"steps {n}": (*_olsd(scene, Setting(n, n)), "--seed", str(cfg.seed)) for n in cfg.steps_sweep}
 
 
 def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool]) -> list[Job]:
@@ -87,7 +103,8 @@ def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool
     if real is not None and real.scene in scenes:
         scene = cfg.scene(real.scene)
         rows = scene_entries(cfg, scene, with_lmscnet[scene.name])
-        for entry in ("scan+labels", f"olsd {cfg.default}+labels", "lmscnet"):
+        for entry in (f"olsd {cfg.default}", "scan alone", "lmscnet", f"oracle labels: olsd {cfg.default}+labels",
+                      "oracle labels: scan+labels"):
             if entry in rows:
                 jobs.append(Job(f"real/{_slug(entry)}", "real", scene.name, entry, real.sequence,
                                 (*rows[entry], "--accumulate", str(real.accumulate))))

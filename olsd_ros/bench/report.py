@@ -35,6 +35,8 @@ def merged_row(out: Path, jobs: list[Job]) -> dict[str, Any]:
             merged = Report(Path(os.devnull), data["summary"]["setting"], names)
         merged.frames += data["frames"]
         merged.confusion.matrix += np.asarray(data["confusion"], dtype=np.int64)
+        for name, matrix in data.get("split_confusion", {}).items():
+            merged.splits[name].matrix += np.asarray(matrix, dtype=np.int64)
     row = {"jobs": len(jobs), "missing_jobs": missing, "exit_codes": rcs,
            "peak_rss_mib": max(rss) if rss else None}
     if merged is not None:
@@ -75,14 +77,17 @@ def markdown(bench: dict[str, Any]) -> str:
 
 def _scene_tables(scene: str, rows: dict[str, dict[str, Any]]) -> list[str]:
     lines = ["", f"## {scene}", "",
-             "| row | frames (failed) | IoU % | mIoU % | precision % | recall % | latency ms median / p90 "
-             "| peak RSS MiB |", "|---|---|---|---|---|---|---|---|"]
+             "Geometry-only rows first; \"oracle\" rows are fed the dataset's point labels or its coarse structure. "
+             "Observed / unobserved: the scored voxels the frame's scan hit or carved, and the rest.", "",
+             "| row | frames (failed) | IoU % | mIoU % | observed IoU % | unobserved IoU / mIoU % | precision % "
+             "| recall % | latency ms median / p90 | peak RSS MiB |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in rows.items():
         if "frames" not in r:
-            lines.append(f"| {name} | not run ({len(r['missing_jobs'])} jobs missing) | | | | | | |")
+            lines.append(f"| {name} | not run ({len(r['missing_jobs'])} jobs missing) | | | | | | | | |")
             continue
-        lat = r["latency_ms"]
+        lat, seen, unseen = r["latency_ms"], r.get("observed") or {}, r.get("unobserved") or {}
         lines.append(f"| {name} | {r['frames']} ({r['failed']}) | {_pct(r['iou'])} | {_pct(r['miou'])} | "
+                     f"{_pct(seen.get('iou'))} | {_pct(unseen.get('iou'))} / {_pct(unseen.get('miou'))} | "
                      f"{_pct(r['precision'])} | {_pct(r['recall'])} | {_ms(lat['median'])} / {_ms(lat['p90'])} | "
                      f"{r['peak_rss_mib'] if r['peak_rss_mib'] is not None else '-'} |")
     semantic = {n: r for n, r in rows.items() if r.get("per_class_iou")}
@@ -104,10 +109,16 @@ def _scene_tables(scene: str, rows: dict[str, dict[str, Any]]) -> list[str]:
 
 def _generation_table(scene: str, gen: dict[str, Any]) -> list[str]:
     lines = ["", f"## Generation: {scene}", "", f"Feature: {gen.get('feature', '-')}.", "",
-             "| set | MMD^2 (RBF) | KID (mean +- std) | scenes | ms / scene |", "|---|---|---|---|---|"]
+             "Ground coverage: share of columns occupied in the lowest metre (held-out scenes in brackets); class "
+             "TV: total-variation distance of the class shares to the held-out scenes'.", "",
+             "| set | MMD^2 (RBF) | KID (mean +- std) | ground coverage % | class TV | scenes | ms / scene |",
+             "|---|---|---|---|---|---|---|"]
     for name, g in gen.items():
         if isinstance(g, dict) and "mmd" in g:
-            lines.append(f"| {name} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {g['kid_std']:.4f} | "
+            ground = (f"{_pct(g['ground_coverage'])} ({_pct(g['ground_coverage_reference'])})"
+                      if "ground_coverage" in g else "-")
+            tv = f"{g['class_share_tv']:.3f}" if "class_share_tv" in g else "-"
+            lines.append(f"| {name} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {g['kid_std']:.4f} | {ground} | {tv} | "
                          f"{g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")
     lines += [""] + [f"- {name}: {g}" for name, g in gen.items() if isinstance(g, str) and name != "feature"]
     return lines

@@ -25,7 +25,7 @@ from olsd_ros.bench.report import markdown, merged_row
 from olsd_ros.data.atomic import atomic_path
 from olsd_ros.errors import OutputExistsError
 
-GRID_ROWS = ("olsd {default}+labels", "lmscnet")
+GRID_ROWS = ("olsd {default}", "lmscnet")
 
 
 def prepare_out(out: Path, resume: bool, overwrite: bool) -> None:

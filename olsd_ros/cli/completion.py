@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from olsd_ros.cli.eval import add_conditioning_args
 from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 
 if TYPE_CHECKING:
@@ -34,6 +35,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--labels", help="point labels .label (raw ids) to anchor the semantics")
     c.add_argument("--mask-mode", choices=("occupied", "tristate"), default=COMPLETION_MASK_MODE)
     c.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
+    add_conditioning_args(c)
     _common(c, COMPLETION_STEPS)
     c.set_defaults(func=run_complete)
     g = subparsers.add_parser("generate", help="generate a scene unconditionally")
@@ -84,7 +86,8 @@ def run_complete(args: argparse.Namespace) -> int:
     if args.labels:
         labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
     result = pipeline.complete(scan[:, :3], labels, args.structure_steps, args.latent_steps, args.mask_mode,
-                               args.seed, _repaint(args), args.samples, args.max_range)
+                               args.seed, _repaint(args), args.samples, args.max_range,
+                               conditioning=args.conditioning, guidance=args.guidance, segment=not args.no_segment)
     return _write(args, pipeline, result, "completion")
 
 

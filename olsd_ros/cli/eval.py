@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS, CONDITIONING_MODES
 
 if TYPE_CHECKING:
     from olsd_ros.eval.harness import EvalSettings
@@ -31,9 +31,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help=f"DDIM steps of stage 2 ({COMPLETION_STEPS}: the node's default)")
     p.add_argument("--mask-mode", choices=("occupied", "tristate"), default=COMPLETION_MASK_MODE,
                    help="what the scan pins: hit cells, or also ray-carved free cells (default)")
-    p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method")
-    p.add_argument("--no-keep-observed", action="store_true", help="olsd with labels: do not restore the scan's "
-                   "labels in the decoded grid (the raw decoder output)")
+    add_conditioning_args(p)
+    p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method (an "
+                   "oracle: real drivers give none)")
+    p.add_argument("--no-keep-observed", action="store_true", help="olsd: do not apply the scan's observation "
+                   "(hits occupied, carved voxels empty, labels kept) to the decoded grid (ablation only)")
     p.add_argument("--structure", choices=("predicted", "truth"), default="predicted",
                    help="truth: the ground truth's coarse occupancy replaces stage 1 (olsd) or masks the prediction "
                    "(other methods): semantics given the structure, the paper's protocol")
@@ -54,6 +56,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def add_conditioning_args(p: argparse.ArgumentParser) -> None:
+    """--conditioning, --guidance, --no-segment (shared by `olsd eval` and `olsd complete`)."""
+    p.add_argument("--conditioning", choices=CONDITIONING_MODES, default=COMPLETION_CONDITIONING,
+                   help="stage 1: learned (scan-conditioned model), blend (training-free blending), both; "
+                   "auto (default): learned when the structure model is scan-conditioned, else blend")
+    p.add_argument("--guidance", type=float, default=1.0, help="classifier-free guidance scale of a learned "
+                   "conditioning (1: none)")
+    p.add_argument("--no-segment", action="store_true", help="olsd without scan labels: do not label the hit "
+                   "voxels with the model dir's segmentation front end (segment/)")
+
+
 def settings(args: argparse.Namespace) -> EvalSettings:
     """EvalSettings from parsed arguments."""
     from olsd_ros.eval.harness import EvalSettings
@@ -62,7 +75,9 @@ def settings(args: argparse.Namespace) -> EvalSettings:
     source = SourceOptions(args.ground_truth, args.accumulate, args.odom_frame, args.topic, args.max_range)
     return EvalSettings(args.input, args.out, method=args.method, model=args.model, preset=args.preset,
                         structure_steps=args.structure_steps, latent_steps=args.latent_steps,
-                        mask_mode=args.mask_mode, use_labels=args.use_labels, keep_observed=not args.no_keep_observed,
+                        mask_mode=args.mask_mode, conditioning=args.conditioning, guidance=args.guidance,
+                        segment=not args.no_segment, use_labels=args.use_labels,
+                        keep_observed=not args.no_keep_observed,
                         structure=args.structure,
                         seed=args.seed, max_range=args.max_range, device=args.device, frames=args.frames,
                         png_every=args.png_every, resume=args.resume, overwrite=args.overwrite, source=source)

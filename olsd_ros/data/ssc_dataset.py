@@ -27,6 +27,11 @@ class VoxelFrame:
     label_path: Path
 
 
+def scan_path(frame: VoxelFrame) -> Path:
+    """`sequences/<seq>/velodyne/NNNNNN.bin` of a ground-truth frame."""
+    return frame.label_path.parents[1] / "velodyne" / f"{frame.frame:06d}.bin"
+
+
 def list_voxel_frames(root: str | Path, sequences: list[str]) -> list[VoxelFrame]:
     """Every `sequences/<seq>/voxels/NNNNNN.label` under `root`, sorted; DataFormatError if none."""
     root = Path(root)

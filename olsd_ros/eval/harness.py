@@ -27,8 +27,9 @@ from olsd_ros.eval import results
 from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
+from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -48,6 +49,9 @@ class EvalSettings:
     structure_steps: int = COMPLETION_STEPS
     latent_steps: int = COMPLETION_STEPS
     mask_mode: str = COMPLETION_MASK_MODE
+    conditioning: str = COMPLETION_CONDITIONING
+    guidance: float = 1.0
+    segment: bool = True
     use_labels: bool = False
     keep_observed: bool = True
     structure: str = "predicted"
@@ -90,12 +94,14 @@ class OlsdPredictor:
         if s.model is None:
             raise OlsdError("--method olsd needs --model DIR (with vae/, structure/, latent/)")
         self.pipeline = CompletionPipeline.from_pretrained(s.model, s.device)
+        self.pipeline.conditioning(s.conditioning)  # OlsdError now if the models cannot do it
         self.spec, self.s = self.pipeline.spec, s
 
     def predict(self, xyz: np.ndarray, labels: np.ndarray | None, structure: np.ndarray | None = None) -> Prediction:
         s = self.s
         c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
-                                   max_range=s.max_range, keep_observed=s.keep_observed, structure=structure)
+                                   max_range=s.max_range, keep_observed=s.keep_observed, structure=structure,
+                                   conditioning=s.conditioning, guidance=s.guidance, segment=s.segment)
         return Prediction(c.grid, c.timings_ms, c.notes)
 
 
@@ -147,6 +153,8 @@ def setting_of(s: EvalSettings) -> dict[str, Any]:
         "preset": None if learned else s.preset,
         "structure_steps": s.structure_steps if olsd else None, "latent_steps": s.latent_steps if olsd else None,
         "mask_mode": s.mask_mode if olsd else None, "keep_observed": s.keep_observed if olsd else None,
+        "conditioning": s.conditioning if olsd else None, "guidance": s.guidance if olsd else None,
+        "segment": s.segment if olsd else None,
         "structure": s.structure,
         "seed": s.seed if olsd else None,
         "device": s.device if learned else None, "use_labels": s.use_labels, "semantic": s.semantic,
@@ -215,8 +223,8 @@ class Harness:
             for position, (frame, truth, read_ms) in enumerate(_timed(stream)):
                 if frame.index in done:
                     continue
-                record, confusion = self._frame(frame, truth, read_ms, position)
-                self.report.add(record, confusion)
+                record, confusion, split = self._frame(frame, truth, read_ms, position)
+                self.report.add(record, confusion, split)
                 self._print(record)
                 if self.on_frame is not None:
                     self.on_frame(record)
@@ -243,7 +251,7 @@ class Harness:
         return self.spec.taxonomy.to_learning(frame.labels, f"frame {frame.index} labels")
 
     def _frame(self, frame: EvalFrame, truth: Truth | None, read_ms: float,
-               position: int) -> tuple[dict[str, Any], SSCConfusion | None]:
+               position: int) -> tuple[dict[str, Any], SSCConfusion | None, dict[str, SSCConfusion] | None]:
         record: dict[str, Any] = {"frame": frame.index, "stamp_ns": frame.stamp_ns, "frame_id": frame.frame_id,
                                   "status": FAILED, "reason": None, "iou": None, "miou": None, "timings": {}}
         try:
@@ -257,13 +265,12 @@ class Harness:
                 pred.grid = within_structure(pred.grid, structure, self.spec)
         except (OlsdError, RuntimeError) as exc:
             record["reason"] = f"{type(exc).__name__}: {exc}"
-            return record, None
+            return record, None, None
         timings = {"read": read_ms, **pred.timings_ms}
-        confusion = None
+        confusion = split = None
         if truth is not None:
             t0 = time.perf_counter()
-            confusion = SSCConfusion(self.spec.num_classes)
-            confusion.add(scored_grid(pred.grid, self.s.semantic), truth.target, truth.invalid)
+            confusion, split = self._score(frame, pred.grid, truth)
             scores = confusion.scores()
             record["iou"] = scores["iou_completion"]
             record["miou"] = scores["miou"] if self.s.semantic else None
@@ -274,7 +281,23 @@ class Harness:
             self._png(frame, labels, pred.grid, truth)
         timings["write"] = (time.perf_counter() - t0) * 1e3
         record.update(status=COMPLETED, timings=timings, notes=pred.notes)
-        return record, confusion
+        return record, confusion, split
+
+    def _score(self, frame: EvalFrame, grid: np.ndarray, truth: Truth) -> tuple[SSCConfusion,
+                                                                               dict[str, SSCConfusion]]:
+        """The frame's confusion matrix, and those of the voxels its scan observed (hit or carved, the same for
+        every method) and did not."""
+        pred, invalid = scored_grid(grid, self.s.semantic), truth.invalid
+        confusion = SSCConfusion(self.spec.num_classes)
+        confusion.add(pred, truth.target, invalid)
+        xyz = frame.xyz[np.isfinite(frame.xyz).all(axis=1)]
+        xyz = xyz[np.linalg.norm(xyz, axis=1) <= self.s.max_range]
+        seen = carving.fine_tri_state(xyz, self.spec, self.s.max_range) != carving.UNKNOWN
+        split = {}
+        for name, skip in (("observed", ~seen), ("unobserved", seen)):
+            split[name] = SSCConfusion(self.spec.num_classes)
+            split[name].add(pred, truth.target, skip if invalid is None else invalid | skip)
+        return confusion, split
 
     def _png(self, frame: EvalFrame, labels: np.ndarray | None, grid: np.ndarray, truth: Truth | None) -> None:
         from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev

@@ -1,7 +1,9 @@
 """`OUT/report.json` of an evaluation run: per-frame records, the accumulated confusion matrix, the summary.
 
 The report is rewritten atomically after every frame, with the confusion matrix of the official metric
-summed over the scored frames, so an interrupted run resumes from it with every frame counted once.
+summed over the scored frames, so an interrupted run resumes from it with every frame counted once. Two more
+matrices split the scored voxels by what the frame's scan saw (`SPLITS`): `observed` (hit or ray-carved by
+the scan) and `unobserved` (the rest: what completion, not copying, must get right).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 
 COMPLETED, FAILED = "completed", "failed"
 RESUME_IGNORES = ("frames",)
+SPLITS = ("observed", "unobserved")
 """Setting keys that may differ on --resume (a run can be extended to more frames)."""
 
 
@@ -28,6 +31,7 @@ class Report:
         self.path, self.setting, self.class_names = path, setting, class_names
         self.frames: list[dict[str, Any]] = []
         self.confusion = SSCConfusion(len(class_names))
+        self.splits = {name: SSCConfusion(len(class_names)) for name in SPLITS}
 
     @classmethod
     def resume(cls, path: Path, setting: dict[str, Any], class_names: tuple[str, ...]) -> Report:
@@ -42,20 +46,26 @@ class Report:
         report = cls(path, setting, class_names)
         report.frames = data["frames"]
         report.confusion.matrix = np.asarray(data["confusion"], dtype=np.int64)
+        for name, matrix in data.get("split_confusion", {}).items():
+            report.splits[name].matrix = np.asarray(matrix, dtype=np.int64)
         return report
 
     def done(self) -> set[int]:
         return {f["frame"] for f in self.frames}
 
-    def add(self, record: dict[str, Any], frame_confusion: SSCConfusion | None) -> None:
-        """Record a frame (and add its confusion matrix), then rewrite the report."""
+    def add(self, record: dict[str, Any], frame_confusion: SSCConfusion | None,
+            split: dict[str, SSCConfusion] | None = None) -> None:
+        """Record a frame (and add its confusion matrix and its `SPLITS` matrices), then rewrite the report."""
         if frame_confusion is not None:
             self.confusion.matrix += frame_confusion.matrix
+        for name, confusion in (split or {}).items():
+            self.splits[name].matrix += confusion.matrix
         self.frames.append(record)
         self.save()
 
     def save(self) -> None:
-        data = {"summary": self.summary(), "frames": self.frames, "confusion": self.confusion.matrix.tolist()}
+        data = {"summary": self.summary(), "frames": self.frames, "confusion": self.confusion.matrix.tolist(),
+                "split_confusion": {k: c.matrix.tolist() for k, c in self.splits.items()}}
         write_text(self.path, json.dumps(data, indent=1) + "\n")
 
     def summary(self) -> dict[str, Any]:
@@ -72,6 +82,12 @@ class Report:
             if self.setting["semantic"]:
                 out["miou"] = scores["miou"]
                 out["per_class_iou"] = {n: scores[f"iou_{n}"] for n in self.class_names[1:]}
+            for name, confusion in self.splits.items():
+                if confusion.matrix.any():
+                    part = confusion.scores()
+                    out[name] = {"iou": part["iou_completion"],
+                                 "miou": part["miou"] if self.setting["semantic"] else None,
+                                 "voxels": int(confusion.matrix.sum())}
         totals = [f["timings"]["total"] for f in completed]
         out["latency_ms"] = {"median": _percentile(totals, 50), "p90": _percentile(totals, 90)}
         stages = dict.fromkeys(s for f in completed for s in f["timings"])  # in pipeline order
@@ -99,6 +115,9 @@ def summary_table(summary: dict[str, Any]) -> str:
         ("mIoU %", _fmt(s["miou"]) + ("" if s["setting"]["semantic"] else "  (no semantics: IoU only)")),
         ("precision / recall %", f"{_fmt(s['precision'])} / {_fmt(s['recall'])}"),
     ]
+    for name in SPLITS:
+        if s.get(name):
+            rows.append((f"{name} voxels IoU / mIoU %", f"{_fmt(s[name]['iou'])} / {_fmt(s[name]['miou'])}"))
     for name, value in (s["per_class_iou"] or {}).items():
         rows.append((f"  IoU {name} %", _fmt(value)))
     lat = s["latency_ms"]

@@ -3,14 +3,18 @@
 Each finite point casts a ray from the sensor (0, 0, 0) to its hit; voxels the ray passes
 through before the hit voxel are free, hit voxels are occupied, the rest unknown. Rays are
 sampled at `step` (default half a voxel) only where they cross the volume, in chunks.
+`projective_free_space` is the fast fine-level variant used online: a voxel is free when its centre lies in
+front of the nearest return of its angular bin of a range image (the projective test of TSDF mappers).
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from olsd_ros.grid.voxelize import block_any, check_points, linear_index, occupancy
-from olsd_ros.spec import SceneSpec
+from olsd_ros.spec import SceneSpec, get_spec
 
 UNKNOWN, FREE, OCCUPIED = 0, 1, 2
 
@@ -98,3 +102,59 @@ def coarse_tri_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: flo
     step = 0.5 * spec.voxel_size * min(spec.coarse_factor)
     free = free_space(centres, spec, max_range, step, voxel_version=voxel_version, factor=spec.coarse_factor)
     return np.where(occ, OCCUPIED, np.where(free, FREE, UNKNOWN)).astype(np.uint8)
+
+
+AZIMUTH_RES_DEG, ELEVATION_RES_DEG = 0.4, 0.4
+
+
+def _voxel_polar(spec: SceneSpec, az_res: float, el_res: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """Flat range-image bin (int64 [X*Y*Z]) and range (float32, m) of every voxel centre, and the bin count."""
+    return _voxel_polar_of(spec.name, az_res, el_res)
+
+
+@lru_cache(maxsize=4)
+def _voxel_polar_of(name: str, az_res: float, el_res: float) -> tuple[np.ndarray, np.ndarray, int]:
+    spec = get_spec(name)
+    axes = [spec.lower[i] + (np.arange(spec.grid[i]) + 0.5) * spec.voxel_size for i in range(3)]
+    x, y, z = np.meshgrid(*axes, indexing="ij")
+    bins, n = _polar_bins(np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1), az_res, el_res)
+    return bins, np.sqrt(x * x + y * y + z * z).ravel().astype(np.float32), n
+
+
+def _polar_bins(xyz: np.ndarray, az_res: float, el_res: float) -> tuple[np.ndarray, int]:
+    """Flat bin index (int64 [N]) of directions in an azimuth x elevation image of `*_res` degrees, bin count."""
+    n_az, n_el = int(np.ceil(360.0 / az_res)), int(np.ceil(180.0 / el_res))
+    az = np.degrees(np.arctan2(xyz[:, 1], xyz[:, 0])) + 180.0
+    el = np.degrees(np.arctan2(xyz[:, 2], np.hypot(xyz[:, 0], xyz[:, 1]))) + 90.0
+    ia = np.minimum((az / az_res).astype(np.int64), n_az - 1)
+    ie = np.minimum((el / el_res).astype(np.int64), n_el - 1)
+    return ie * n_az + ia, n_az * n_el
+
+
+def projective_free_space(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
+                          az_res: float = AZIMUTH_RES_DEG, el_res: float = ELEVATION_RES_DEG) -> np.ndarray:
+    """bool [X, Y, Z]: voxels whose centre lies more than half a voxel diagonal in front of the nearest return
+    of its (az_res x el_res degree) range-image bin; bins without a return carve nothing. Hit voxels may be
+    free here (thin structures seen past): callers give hits precedence."""
+    xyz = check_points(points)
+    xyz = xyz[np.isfinite(xyz).all(axis=1)]
+    rng = np.linalg.norm(xyz, axis=1)
+    ok = (rng > 1e-3) & (rng <= max_range)
+    bins, ranges, n = _voxel_polar(spec, float(az_res), float(el_res))
+    nearest = np.full(n, -np.inf, dtype=np.float32)
+    hit_bins, _ = _polar_bins(xyz[ok], az_res, el_res)
+    order = np.lexsort((rng[ok], hit_bins))
+    b = hit_bins[order]
+    first = np.r_[True, b[1:] != b[:-1]]
+    nearest[b[first]] = rng[ok][order][first]
+    margin = np.float32(spec.voxel_size * np.sqrt(3.0) / 2.0)
+    return (ranges < nearest[bins] - margin).reshape(spec.grid)
+
+
+def fine_tri_state(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0) -> np.ndarray:
+    """uint8 [X, Y, Z] {UNKNOWN, FREE, OCCUPIED}: hits, then projective free space (online, ~20x faster than
+    `tri_state`)."""
+    occ = occupancy(points, spec)
+    state = np.where(projective_free_space(points, spec, max_range), FREE, UNKNOWN)
+    state[occ] = OCCUPIED
+    return state.astype(np.uint8)

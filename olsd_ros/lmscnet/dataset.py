@@ -17,17 +17,12 @@ import torch
 from torch.utils.data import Dataset
 
 from olsd_ros.data import semantickitti as sk
-from olsd_ros.data.ssc_dataset import VoxelFrame, list_voxel_frames
+from olsd_ros.data.ssc_dataset import VoxelFrame, list_voxel_frames, scan_path
 from olsd_ros.errors import DataFormatError
 from olsd_ros.eval.metrics import raw_to_eval
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.spec import SceneSpec
 from olsd_ros.taxonomy import IGNORE
-
-
-def scan_path(frame: VoxelFrame) -> Path:
-    """`sequences/<seq>/velodyne/NNNNNN.bin` of a ground-truth frame."""
-    return frame.label_path.parents[1] / "velodyne" / f"{frame.frame:06d}.bin"
 
 
 def target_grid(frame: VoxelFrame, spec: SceneSpec) -> np.ndarray:

@@ -37,7 +37,13 @@ from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 
 from olsd_ros.errors import OlsdError
-from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS, check_model_dir, default_model_dir
+from olsd_ros.models_dir import (
+    COMPLETION_CONDITIONING,
+    COMPLETION_MASK_MODE,
+    COMPLETION_STEPS,
+    check_model_dir,
+    default_model_dir,
+)
 from olsd_ros.node import messages
 from olsd_ros.node.params import PARAMS, Settings, descriptor, validate
 from olsd_ros.node.scan_input import Rejected, prepare
@@ -65,7 +71,10 @@ class Pipeline(Protocol):
 
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = COMPLETION_STEPS,
                  latent_steps: int = COMPLETION_STEPS, mask_mode: str = COMPLETION_MASK_MODE,
-                 seed: int = 0) -> Completion: ...
+                 seed: int = 0, max_range: float = 80.0, conditioning: str = COMPLETION_CONDITIONING,
+                 guidance: float = 1.0, segment: bool = True) -> Completion: ...
+
+    def conditioning(self, mode: str) -> str: ...
 
 
 class PipelineFactory(Protocol):
@@ -138,6 +147,7 @@ class CompletionNode(Node):
         if self.pipeline.spec.name != self.spec.name:
             raise OlsdError(f"the models in {self.model_dir} are for scene {self.pipeline.spec.name!r}, "
                             f"but scene is {self.spec.name!r}")
+        used = self.pipeline.conditioning(self.settings.conditioning)  # OlsdError if the models cannot do it
         self.stats = Stats()
         self.queue: LatestQueue[Job] = LatestQueue(self.settings.queue_size)
         self._lock = threading.Lock()  # guards generation, latest, last_frame and publishing order
@@ -158,7 +168,7 @@ class CompletionNode(Node):
         self._worker = Worker(self.queue, self._process, self._idle)
         self._worker.start()
         self.get_logger().info(
-            f"ready: scene {self.spec.name}, models {self.model_dir}, device {self.device}, "
+            f"ready: scene {self.spec.name}, models {self.model_dir}, device {self.device}, conditioning {used}, "
             f"listening on {self._cloud_sub.topic_name}")
 
     def _declare_parameters(self) -> Settings:
@@ -180,6 +190,11 @@ class CompletionNode(Node):
     def _check_parameters(self, params: list[Parameter]) -> SetParametersResult:
         for param in params:
             reason = validate(param.name, param.value)
+            if not reason and param.name == "conditioning" and hasattr(self, "pipeline"):
+                try:
+                    self.pipeline.conditioning(param.value)
+                except OlsdError as exc:
+                    reason = str(exc)
             if reason:
                 return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
@@ -210,7 +225,9 @@ class CompletionNode(Node):
                 self._warn(scan.warning)
             completion = self.pipeline.complete(scan.points, scan.labels, structure_steps=settings.structure_steps,
                                                 latent_steps=settings.latent_steps, mask_mode=settings.mask_mode,
-                                                seed=settings.seed)
+                                                seed=settings.seed, max_range=settings.max_range or np.inf,
+                                                conditioning=settings.conditioning, guidance=settings.guidance,
+                                                segment=settings.segment)
             publish_start = time.perf_counter()
             header = Header(stamp=job.msg.header.stamp, frame_id=scan.frame_id)
             if not self._publish(completion, header, settings, job.generation):

@@ -12,7 +12,7 @@ from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS, CONDITIONING_MODES
 from olsd_ros.spec import PRESETS
 
 DEVICES = ("auto", "cpu", "cuda")
@@ -57,6 +57,13 @@ PARAMS: tuple[ParamSpec, ...] = (
               low=1, high=MAX_STEPS),
     ParamSpec("mask_mode", COMPLETION_MASK_MODE, "what the observation pins: occupied voxels only, or occupied + "
               "ray-carved free space (tristate)", choices=MASK_MODES),
+    ParamSpec("conditioning", COMPLETION_CONDITIONING, "how the structure stage uses the scan: learned (a "
+              "scan-conditioned model), blend (training-free blending of the known cells), both; auto = learned "
+              "when the structure model is scan-conditioned, else blend", choices=CONDITIONING_MODES),
+    ParamSpec("guidance", 1.0, "classifier-free guidance scale of a learned conditioning (1 = none; > 1 costs a "
+              "second network call per step)", low=0.0, high=20.0),
+    ParamSpec("segment", True, "without a label field: label the hit voxels with the model dir's segmentation "
+              "front end (segment/) before completion"),
     ParamSpec("use_labels", True, "use the cloud's integer `label` field (raw ids of the scene taxonomy) "
               "when it has one"),
     ParamSpec("seed", 0, "random seed of the diffusion sampler (same scan + seed = same completion)",
@@ -85,6 +92,9 @@ class Settings:
     structure_steps: int
     latent_steps: int
     mask_mode: str
+    conditioning: str
+    guidance: float
+    segment: bool
     use_labels: bool
     seed: int
     max_range: float

@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
+from olsd_ros.structure.condition import FEATURES
 from olsd_ros.structure.unet import StructureUNet
 from olsd_ros.train.config import ConfigError, checked
 
@@ -13,7 +14,10 @@ from olsd_ros.train.config import ConfigError, checked
 @dataclass(frozen=True)
 class StructureConfig:
     """`channels` per U-Net level; schedule of `num_train_timesteps`; `spacing`/`clip` are sampling defaults
-    (clip clamps the predicted x0 to [-clip, clip]; the split grid lives in {-1, +1})."""
+    (clip clamps the predicted x0 to [-clip, clip]; the split grid lives in {-1, +1}). `condition`: the scan
+    features the model takes (names of structure.condition.FEATURES, in that order; empty = unconditional);
+    `cond_dropout`: share of training samples whose condition is dropped (so it also samples unconditionally
+    and supports classifier-free guidance)."""
 
     channels: tuple[int, ...] = (32, 64, 128)
     blocks_per_level: int = 1
@@ -27,8 +31,15 @@ class StructureConfig:
     prediction_type: str = "epsilon"
     spacing: str = "trailing"
     clip: float | None = 1.0
+    condition: tuple[str, ...] = ()
+    cond_dropout: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.condition and self.condition != FEATURES:
+            raise ConfigError(f"structure model: condition {list(self.condition)} must be [] or all of "
+                              f"{list(FEATURES)} in that order")
+        if not 0.0 <= self.cond_dropout < 1.0:
+            raise ConfigError(f"structure model: cond_dropout must be in [0, 1), got {self.cond_dropout}")
         if self.beta_schedule not in BETA_SCHEDULES:
             raise ConfigError(f"structure model: beta_schedule {self.beta_schedule!r} not in {BETA_SCHEDULES}")
         if self.prediction_type not in PREDICTION_TYPES:
@@ -45,15 +56,21 @@ class StructureConfig:
         for key in ("channels", "coarse"):
             if key in values:
                 values[key] = tuple(int(v) for v in values[key])
+        if "condition" in values:
+            values["condition"] = tuple(str(v) for v in values["condition"] or ())
         return cls(**values)
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
-        d["channels"], d["coarse"] = list(self.channels), list(self.coarse)
+        d["channels"], d["coarse"], d["condition"] = list(self.channels), list(self.coarse), list(self.condition)
         return d
 
     def build_unet(self) -> StructureUNet:
-        return StructureUNet(self.channels, self.blocks_per_level, 1, self.groups, self.dropout)
+        return StructureUNet(self.channels, self.blocks_per_level, 1, self.groups, self.dropout, len(self.condition))
+
+    @property
+    def conditional(self) -> bool:
+        return bool(self.condition)
 
     def build_schedule(self) -> NoiseSchedule:
         return NoiseSchedule(self.num_train_timesteps, self.beta_schedule, self.beta_start, self.beta_end)

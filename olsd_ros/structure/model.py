@@ -14,9 +14,24 @@ from olsd_ros.train.checkpoint import load_model
 STAGE = "structure"
 
 
-def as_model_fn(unet: torch.nn.Module) -> ModelFn:
-    """Wrap a network taking (x [B, ...], t [B]) as a sampler model `model_fn(x, t: int)`."""
-    return lambda x, t: unet(x, torch.full((x.shape[0],), t, device=x.device, dtype=torch.long))
+def as_model_fn(unet: torch.nn.Module, cond: torch.Tensor | None = None, guidance: float = 1.0) -> ModelFn:
+    """Wrap a network taking (x [B, ...], t [B], cond) as a sampler model `model_fn(x, t: int)`.
+
+    cond [b, K, ...] (b = 1 or B) is the condition; guidance w != 1 is classifier-free guidance,
+    out = out(uncond) + w * (out(cond) - out(uncond)), two network calls per step.
+    """
+    def model_fn(x: torch.Tensor, t: int) -> torch.Tensor:
+        tt = torch.full((x.shape[0],), t, device=x.device, dtype=torch.long)
+        if cond is None:
+            return unet(x, tt)
+        c = cond.expand(x.shape[0], *cond.shape[1:])
+        out = unet(x, tt, c)
+        if guidance == 1.0:
+            return out
+        uncond = unet(x, tt)
+        return uncond + guidance * (out - uncond)
+
+    return model_fn
 
 
 class StructureModel:
@@ -52,17 +67,35 @@ class StructureModel:
                    c.spacing, c.clip, generator, self.device, progress=progress)
         return x[:, 0] > 0
 
+    @property
+    def conditional(self) -> bool:
+        return self.config.conditional
+
     @torch.inference_mode()
-    def complete(self, x_ref: torch.Tensor, mask: torch.Tensor, steps: int = 20, repaint: RePaint | None = None,
-                 generator: torch.Generator | None = None, batch: int | None = None, eta: float = 0.0,
-                 progress: bool = False) -> torch.Tensor:
-        """bool [B, X, Y, Z] completing x_ref [b, 1, X, Y, Z] (+-1) where mask [b, 1, X, Y, Z] == 1 is known.
+    def complete(self, x_ref: torch.Tensor | None, mask: torch.Tensor | None, steps: int = 20,
+                 repaint: RePaint | None = None, generator: torch.Generator | None = None, batch: int | None = None,
+                 eta: float = 0.0, progress: bool = False, cond: torch.Tensor | None = None,
+                 guidance: float = 1.0) -> torch.Tensor:
+        """bool [B, X, Y, Z] completing a scan: blended with x_ref [b, 1, X, Y, Z] (+-1) where mask == 1 (if
+        given), and / or conditioned on the scan features cond [b, K, X, Y, Z] (a conditional model only).
 
         Known cells keep their reference value exactly; B = `batch` samples (default b) share the reference.
         """
         c = self.config
-        x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
-        shape = (batch or x_ref.shape[0], *self.shape)
-        x = masked_sample(as_model_fn(self.unet), x_ref, mask, self.schedule, steps, c.prediction_type, "ddim", eta,
-                          c.spacing, c.clip, repaint, shape, generator, progress)
+        if cond is not None and not self.conditional:
+            raise ValueError("this structure model was trained without scan conditioning; use blending")
+        if cond is None and mask is None:
+            raise ValueError("structure completion needs a blend mask, a scan condition or both")
+        if cond is not None:
+            cond = cond.to(self.device, torch.float32)
+        model_fn = as_model_fn(self.unet, cond, guidance)
+        b = (x_ref if x_ref is not None else cond).shape[0]
+        shape = (batch or b, *self.shape)
+        if mask is None:
+            x = sample(model_fn, shape, self.schedule, steps, c.prediction_type, "ddim", eta, c.spacing, c.clip,
+                       generator, self.device, progress=progress)
+        else:
+            x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
+            x = masked_sample(model_fn, x_ref, mask, self.schedule, steps, c.prediction_type, "ddim", eta,
+                              c.spacing, c.clip, repaint, shape, generator, progress)
         return x[:, 0] > 0

@@ -56,18 +56,19 @@ class Upsample3d(nn.Module):
 
 
 class StructureUNet(nn.Module):
-    """Denoiser of the split grid: forward(x_t [B, C, X, Y, Z], t [B]) -> [B, C, X, Y, Z] (eps, x0 or v).
-
-    X, Y, Z must be divisible by 2^(len(channels) - 1).
+    """Denoiser of the split grid: forward(x_t [B, C, X, Y, Z], t [B], cond [B, K, X, Y, Z] or None)
+    -> [B, C, X, Y, Z] (eps, x0 or v). With `cond_channels` K > 0 the condition is concatenated to the input
+    (None: all zeros, the dropped condition). X, Y, Z must be divisible by 2^(len(channels) - 1).
     """
 
     def __init__(self, channels: Sequence[int] = (32, 64, 128), blocks_per_level: int = 1, in_channels: int = 1,
-                 groups: int = 8, dropout: float = 0.0) -> None:
+                 groups: int = 8, dropout: float = 0.0, cond_channels: int = 0) -> None:
         super().__init__()
         channels = list(channels)
         self.channels, emb_dim = channels, 4 * channels[0]
+        self.cond_channels = cond_channels
         self.time_mlp = nn.Sequential(nn.Linear(channels[0], emb_dim), nn.SiLU(), nn.Linear(emb_dim, emb_dim))
-        self.conv_in = Conv3d(in_channels, channels[0], 3, padding=1)
+        self.conv_in = Conv3d(in_channels + cond_channels, channels[0], 3, padding=1)
         self.down_blocks, self.downs = nn.ModuleList(), nn.ModuleList()
         prev = channels[0]
         for i, ch in enumerate(channels):
@@ -96,9 +97,18 @@ class StructureUNet(nn.Module):
             raise ValueError(f"StructureUNet with {len(self.channels)} levels needs [B, C, X, Y, Z] with X, Y, Z "
                              f"divisible by {factor}, got {tuple(x.shape)}")
 
-    def forward(self, x: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+    def forward(self, x: torch.Tensor, t: torch.Tensor, cond: torch.Tensor | None = None) -> torch.Tensor:
         self.check_shape(x)
         emb = self.time_mlp(timestep_embedding(t, self.channels[0]).to(x.dtype))
+        if self.cond_channels:
+            if cond is None:
+                cond = x.new_zeros((x.shape[0], self.cond_channels, *x.shape[2:]))
+            elif cond.shape != (x.shape[0], self.cond_channels, *x.shape[2:]):
+                raise ValueError(f"StructureUNet: condition {tuple(cond.shape)} does not match the sample "
+                                 f"{tuple(x.shape)} with {self.cond_channels} condition channels")
+            x = torch.cat([x, cond.to(x.dtype)], dim=1)
+        elif cond is not None:
+            raise ValueError("StructureUNet: this model was trained without condition channels")
         h, skips = self.conv_in(x), []
         for i, blocks in enumerate(self.down_blocks):
             for block in blocks:

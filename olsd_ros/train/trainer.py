@@ -21,7 +21,7 @@ from torch.utils.data import DataLoader, Dataset
 from tqdm import tqdm
 
 from olsd_ros.data.atomic import write_text
-from olsd_ros.train.checkpoint import git_revision, save_model, save_tensors
+from olsd_ros.train.checkpoint import CheckpointError, git_revision, load_model, read_config, save_model, save_tensors
 from olsd_ros.train.config import TrainConfig, resolve_device
 from olsd_ros.train.distributed import DistInfo, all_reduce_mean, init_distributed, shutdown
 from olsd_ros.train.ema import EMA
@@ -96,6 +96,7 @@ class Trainer:
                                      weight_decay=cfg.train.weight_decay)
         self.step = 0
         self.wall = 0.0
+        self.init_from: dict[str, Any] | None = None
         self.train_set, self.val_set = task.datasets()
 
     # ---- state -------------------------------------------------------------------------------
@@ -109,7 +110,8 @@ class Trainer:
         tensors["rng.torch"] = torch.get_rng_state()
         save_tensors(self.out / STATE_DIR / "state.safetensors", tensors)
         groups = json.loads(json.dumps(groups))  # tuples -> lists, for YAML
-        meta = {"step": self.step, "wall_s": self.wall, "param_groups": groups, "config": self.cfg.to_dict()}
+        meta = {"step": self.step, "wall_s": self.wall, "param_groups": groups, "config": self.cfg.to_dict(),
+                "init_from": self.init_from}
         write_text(self.out / STATE_DIR / "state.yaml", yaml.safe_dump(meta, sort_keys=False))
 
     def load_state(self) -> bool:
@@ -130,7 +132,24 @@ class Trainer:
         self.opt.load_state_dict(_unflatten_optimizer(tensors, meta["param_groups"]))
         torch.set_rng_state(tensors["rng.torch"])
         self.step, self.wall = int(meta["step"]), float(meta["wall_s"])
+        self.init_from = meta.get("init_from")
         return True
+
+    def load_init(self, stage_dir: str | Path) -> None:
+        """Start from the weights of a trained stage directory (same stage, spec and sizes; fresh optimizer and
+        LR schedule); its provenance is kept under `provenance.init_from` of the exported model."""
+        config, state = load_model(stage_dir, self.cfg.stage, self.cfg.spec)
+        try:
+            self.model.load_state_dict(state)
+        except RuntimeError as exc:
+            detail = " ".join(str(exc).split())[:300]
+            raise CheckpointError(f"--init-from {stage_dir}: its weights do not fit the model of this config "
+                                  f"({detail}); use a model trained with the same sizes") from None
+        self.ema.shadow.load_state_dict(self.model.state_dict())
+        prov = read_config(stage_dir).get("provenance", {}) or {}
+        self.init_from = {"dir": str(stage_dir), "sha256": config["weights"]["sha256"],
+                          "steps": prov.get("steps"), "wall_time_s": prov.get("wall_time_s"),
+                          "data": prov.get("data"), "init_from": prov.get("init_from")}
 
     def export(self) -> Path:
         """Write the inference model (EMA weights) with its provenance to `out/model`."""
@@ -146,6 +165,8 @@ class Trainer:
                 "torch": str(torch.__version__), "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
             },
         }
+        if self.init_from is not None:
+            config["provenance"]["init_from"] = self.init_from
         return save_model(self.out / "model", self.ema.shadow.state_dict(), config)
 
     # ---- loop ----------------------------------------------------------------------------------
@@ -171,11 +192,17 @@ class Trainer:
             with open(self.out / "metrics.jsonl", "a") as f:
                 f.write(json.dumps(record) + "\n")
 
-    def fit(self, resume: bool = False, on_eval: Callable[[dict[str, Any]], None] | None = None) -> Path:
+    def fit(self, resume: bool = False, on_eval: Callable[[dict[str, Any]], None] | None = None,
+            init_from: str | Path | None = None) -> Path:
+        """Train to `train.steps`; `resume` continues `out/train_state`, else `init_from` (a trained stage dir)
+        gives the starting weights."""
         cfg, tcfg = self.cfg, self.cfg.train
         self.out.mkdir(parents=True, exist_ok=True)
-        if resume and not self.load_state() and self.dist.is_main:
+        resumed = resume and self.load_state()
+        if resume and not resumed and self.dist.is_main:
             print(f"--resume: no state in {self.out / STATE_DIR}, starting from step 0")
+        if init_from is not None and not resumed:
+            self.load_init(init_from)
         model: nn.Module = self.model
         if self.dist.enabled:
             model = DistributedDataParallel(self.model, find_unused_parameters=True)

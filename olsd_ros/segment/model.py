@@ -1,0 +1,88 @@
+"""The hit-voxel segmenter: an LMSCNet (olsd_ros.lmscnet.model) whose logits [B, C, X, Y, Z] are read only at the
+scan's hit voxels, and only for classes 1..C-1 (the empty class's logit is never trained nor predicted)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from olsd_ros.errors import DataFormatError
+from olsd_ros.lmscnet.config import LMSCNetConfig
+from olsd_ros.lmscnet.model import LMSCNet
+from olsd_ros.spec import get_spec
+from olsd_ros.taxonomy import IGNORE
+from olsd_ros.train.checkpoint import CONFIG, CheckpointError, describes_weights, load_model
+from olsd_ros.train.config import ConfigError, resolve_device
+
+STAGE = "segment"
+
+
+def scored_hits(occupancy: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """bool [B, X, Y, Z]: hit voxels (occupancy True) whose target is a class 1..C-1 (not empty, not IGNORE)."""
+    return occupancy & (target != 0) & (target != IGNORE)
+
+
+def hit_loss(logits: torch.Tensor, occupancy: torch.Tensor, target: torch.Tensor,
+             weights: torch.Tensor | None = None) -> torch.Tensor:
+    """Cross-entropy over classes 1..C-1 at the scored hit voxels, weighted by `weights` float [C] of the target
+    class (None: uniform), normalised by the summed weights; 0 without scored hits.
+
+    logits float [B, C, X, Y, Z]; occupancy bool and target uint8 eval ids [B, X, Y, Z].
+    """
+    scored = scored_hits(occupancy, target)
+    t = target[scored].long()
+    nll = F.cross_entropy(logits.movedim(1, -1)[scored][:, 1:], t - 1, reduction="none")
+    w = torch.ones_like(nll) if weights is None else weights[t]
+    return (w * nll).sum() / w.sum().clamp_min(1e-6)
+
+
+def hit_labels(logits: torch.Tensor, occupancy: torch.Tensor) -> torch.Tensor:
+    """uint8 [B, X, Y, Z]: the argmax of classes 1..C-1 of logits [B, C, X, Y, Z] at hits, 0 elsewhere."""
+    best = logits.movedim(1, -1)[..., 1:].argmax(-1) + 1
+    return torch.where(occupancy, best, 0).to(torch.uint8)
+
+
+class Segmenter:
+    """A trained segmenter of one spec (`spec`, `num_classes`); `label_hits` labels a scan's occupancy."""
+
+    def __init__(self, net: LMSCNet, config: LMSCNetConfig, spec: str, device: torch.device | str = "cpu") -> None:
+        self.device = resolve_device(device) if isinstance(device, str) else device
+        self.net = net.to(self.device).eval().requires_grad_(False)
+        self.config, self.spec = config, spec
+
+    @property
+    def num_classes(self) -> int:
+        return self.config.num_classes
+
+    @classmethod
+    def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
+                        spec: str | None = None) -> Segmenter:
+        """Load `stage_dir` (config.yaml + model.safetensors of `olsd train segment`, checksum-verified); `spec`
+        checks the preset; CheckpointError naming the file when anything does not fit."""
+        meta, state = load_model(stage_dir, STAGE, spec)
+        with describes_weights(stage_dir):
+            try:
+                config = LMSCNetConfig.from_dict({k: v for k, v in meta["model"].items() if k != "class_weights"})
+            except ConfigError as exc:
+                raise CheckpointError(f"{Path(stage_dir) / CONFIG}: {exc}; restore the config saved with the "
+                                      "model") from None
+            scene = get_spec(meta["spec"])
+            if (scene.grid, scene.num_classes) != (config.grid, config.num_classes):
+                raise ValueError(f"grid {config.grid} / {config.num_classes} classes do not match the "
+                                 f"{scene.name} spec")
+            net = config.build()
+            net.load_state_dict(state)
+        return cls(net, config, scene.name, device)
+
+    @torch.inference_mode()
+    def label_hits(self, occupancy: np.ndarray) -> np.ndarray:
+        """uint8 [X, Y, Z] learning ids at the hits of occupancy bool [X, Y, Z] (the spec's grid), 0 elsewhere."""
+        occupancy = np.asarray(occupancy)
+        if occupancy.shape != self.config.grid:
+            raise DataFormatError(f"occupancy: expected the {self.spec} grid {self.config.grid}, got "
+                                  f"{occupancy.shape}")
+        occ = torch.from_numpy(np.ascontiguousarray(occupancy, dtype=bool))[None].to(self.device)
+        return hit_labels(self.net(occ), occ)[0].cpu().numpy()

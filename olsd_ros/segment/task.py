@@ -1,0 +1,121 @@
+"""The segmenter's training task for the shared Trainer (`olsd train segment --config ...`).
+
+Data: as the LMSCNet baseline's (olsd_ros.lmscnet.dataset): the occupancy of each ground-truth frame's scan against
+its voxel labels. Loss: cross-entropy over classes 1..C-1 at the hit voxels whose target is a class 1..C-1 only
+(unhit voxels, empty and IGNORE targets skipped), with LMSCNet's class weights 1 / ln(count + e), counted over those
+voxels of the training frames (no empty class, so the weights stay within a few x of each other).
+Evaluation: the CE, hit_accuracy and hit_miou over the scored hit voxels of the validation frames.
+Config `model`: LMSCNetConfig keys (grid and num_classes come from the spec); `data`: root, train_sequences,
+val_sequences, optional val_root (default: root), augment and crop ([cx, cy] random training crops, in voxels).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import Any
+
+import torch
+from torch import nn
+from torch.utils.data import Dataset
+
+from olsd_ros.lmscnet.config import LMSCNetConfig
+from olsd_ros.lmscnet.dataset import ScanCompletionDataset
+from olsd_ros.lmscnet.task import DATA_KEYS
+from olsd_ros.segment.model import hit_labels, hit_loss, scored_hits
+from olsd_ros.spec import SceneSpec, get_spec
+from olsd_ros.train.config import ConfigError, TrainConfig, checked, sequence_names
+
+Batch = tuple[torch.Tensor, torch.Tensor]
+
+
+def model_config(model: dict[str, Any], spec: SceneSpec) -> LMSCNetConfig:
+    """The network of config `model` (LMSCNetConfig keys but grid and num_classes, which come from `spec`)."""
+    derived = {"grid": list(spec.grid), "num_classes": spec.num_classes}
+    clash = sorted(k for k in derived if k in model)
+    if clash:
+        raise ConfigError(f"segment model: {clash} come from the {spec.name} spec; remove them")
+    return LMSCNetConfig.from_dict({**derived, **model})
+
+
+def crop_size(data: dict[str, Any], factor: int) -> tuple[int, int] | None:
+    """data.crop as (cx, cy) voxels, multiples of the U-Net's downsampling `factor`; None without a crop."""
+    crop = data.get("crop")
+    if crop is None:
+        return None
+    if len(crop) != 2 or any(int(c) % factor for c in crop):
+        raise ConfigError(f"segment data: crop {crop} must be [cx, cy], multiples of {factor} voxels")
+    return int(crop[0]), int(crop[1])
+
+
+def hit_class_weights(dataset: ScanCompletionDataset, num_classes: int) -> torch.Tensor:
+    """float32 [C]: 1 / ln(count + e) of each class over the dataset's scored hit voxels (entry 0 unused)."""
+    counts = torch.zeros(num_classes, dtype=torch.float64)
+    for i in range(len(dataset)):
+        occupancy, target = (torch.from_numpy(a) for a in dataset.load(i))
+        counts += torch.bincount(target[scored_hits(occupancy, target)].long(), minlength=num_classes)
+    return (1.0 / torch.log(counts + math.e)).float()
+
+
+def hit_scores(confusion: torch.Tensor) -> dict[str, float]:
+    """hit_accuracy and hit_miou (over the classes present in the targets) of a confusion int64 [C, C] of scored
+    hit voxels (rows: target, columns: prediction); 0 for both without any."""
+    tp = confusion.diag().double()
+    present = confusion.sum(1) > 0
+    union = (confusion.sum(0) + confusion.sum(1)).double() - tp
+    miou = (tp[present] / union[present]).mean() if present.any() else torch.zeros(())
+    return {"hit_accuracy": float(tp.sum() / confusion.sum().clamp_min(1)), "hit_miou": float(miou)}
+
+
+class SegmentTask:
+    """Trainer task of stage `segment` (see olsd_ros.train.trainer.Task)."""
+
+    def __init__(self, cfg: TrainConfig) -> None:
+        self.cfg, self.spec = cfg, get_spec(cfg.spec)
+        self.config = model_config(cfg.model, self.spec)
+        self.data = checked(dict(cfg.data), DATA_KEYS, "segment data")
+        if "root" not in self.data:
+            raise ConfigError("segment data: missing 'root' (a folder holding sequences/NN/velodyne and voxels)")
+        crop = crop_size(self.data, 2 ** (len(self.config.channels) - 1))
+        root, seed = self.data["root"], cfg.seed
+        self.train_set = ScanCompletionDataset(root, sequence_names(self.data.get("train_sequences"),
+                                                                    "train_sequences"),
+                                               self.spec, bool(self.data.get("augment", True)), seed, crop)
+        self.val_set = ScanCompletionDataset(self.data.get("val_root", root),
+                                             sequence_names(self.data.get("val_sequences"), "val_sequences"),
+                                             self.spec, augment=False, seed=seed)
+        self.weights = hit_class_weights(self.train_set, self.spec.num_classes)
+
+    def build_model(self) -> nn.Module:
+        return self.config.build()
+
+    def datasets(self) -> tuple[Dataset, Dataset]:
+        return self.train_set, self.val_set
+
+    def collate(self, items: list[Batch]) -> Batch:
+        """-> occupancy bool [B, X, Y, Z], target uint8 [B, X, Y, Z]."""
+        occupancy, target = zip(*items, strict=True)
+        return torch.stack(occupancy), torch.stack(target)
+
+    def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
+        occupancy, target = (t.to(device) for t in batch)
+        loss = hit_loss(model(occupancy), occupancy, target, self.weights.to(device))
+        return loss, {"ce": loss.item()}
+
+    def evaluate(self, model: nn.Module, batches: Iterator[Batch], device: torch.device) -> dict[str, float]:
+        """Weighted CE, hit_accuracy (share of scored hit voxels labeled right) and hit_miou (mean IoU over the
+        classes 1..C-1 present in the targets, over the scored hit voxels) of the batches."""
+        c, weights = self.spec.num_classes, self.weights.to(device)
+        confusion, ce, n = torch.zeros(c, c, dtype=torch.long), 0.0, 0
+        for batch in batches:
+            occupancy, target = (t.to(device) for t in batch)
+            logits = model(occupancy)
+            ce += float(hit_loss(logits, occupancy, target, weights))
+            scored = scored_hits(occupancy, target)
+            pairs = target[scored].long() * c + hit_labels(logits, occupancy)[scored].long()
+            confusion += torch.bincount(pairs, minlength=c * c).view(c, c).cpu()
+            n += 1
+        return {"ce": ce / max(n, 1), **hit_scores(confusion)}
+
+    def model_config(self) -> dict[str, Any]:
+        return {**self.config.to_dict(), "class_weights": [round(float(w), 5) for w in self.weights]}
