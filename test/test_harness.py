@@ -27,7 +27,7 @@ from olsd_ros.synth.writer import SynthOptions, synthesize
 KITTI = get_spec("kitti")
 GT_FRAMES = [0, 2]
 SUMMARY_KEYS = {"frames", "completed", "failed", "scored", "iou", "miou", "precision", "recall", "per_class_iou",
-                "latency_ms", "stages_ms", "setting"}
+                "latency_ms", "stages_ms", "setting", "observed", "unobserved"}
 
 
 @pytest.fixture(scope="module")
@@ -70,6 +70,9 @@ def test_report_results_bag_and_pngs(full_run, seq):
     out, summary = full_run
     report = json.loads((out / "report.json").read_text())
     assert set(report["summary"]) == SUMMARY_KEYS and report["summary"] == summary
+    scored = int(np.asarray(report["confusion"]).sum())  # observed + unobserved = every scored voxel
+    assert summary["observed"]["voxels"] + summary["unobserved"]["voxels"] == scored
+    assert 0 < summary["observed"]["voxels"] < scored
     assert [f["frame"] for f in report["frames"]] == GT_FRAMES
     assert summary["frames"] == summary["completed"] == summary["scored"] == 2 and summary["failed"] == 0
     assert 0.0 <= summary["iou"] <= 1.0 and 0.0 <= summary["miou"] <= 1.0

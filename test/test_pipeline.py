@@ -41,8 +41,12 @@ def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
     assert np.array_equal(a.grid, b.grid) and np.array_equal(a.split_grid, b.split_grid)
     c = pipeline.complete(points, labels, 3, 3, seed=2)
     assert not np.array_equal(a.split_grid, c.split_grid)
-    unlabeled = pipeline.complete(points, None, 3, 3, seed=1)
+    unlabeled = pipeline.complete(points, None, 3, 3, seed=1, segment=False)
     assert unlabeled.split_grid[observed_cells].all() and (unlabeled.observed[unlabeled.observed > 0] == 255).all()
+    segmented = pipeline.complete(points, None, 3, 3, seed=1)  # the front end labels the hits
+    hits = segmented.observed > 0
+    assert np.array_equal(hits, unlabeled.observed > 0) and (segmented.observed[hits] < KITTI.num_classes).all()
+    assert "segment" in segmented.timings_ms
 
 
 @pytest.mark.parametrize("conditioning", ["blend", "both"])

@@ -101,8 +101,50 @@ def test_split_signal_matches_coarse_occupancy(dataset_root):
     labels[:8, :8, :] = 255  # ignore voxels do not count as occupied
     expected = coarse_occupancy(((labels != 0) & (labels != 255)).numpy(), KITTI)
     assert np.array_equal(split_signal(labels, KITTI).numpy(), expected)
-    batch = task.collate([labels, train[1]])
-    assert batch.shape == (2, 1, 32, 32, 16) and set(batch.unique().tolist()) == {-1.0, 1.0}
+    batch, cond = task.collate([labels, train[1]])
+    assert batch.shape == (2, 1, 32, 32, 16) and set(batch.unique().tolist()) == {-1.0, 1.0} and cond is None
+
+
+def test_scan_features_of_a_real_scan(kitti_seq):
+    from olsd_ros.data.semantickitti import read_scan
+    from olsd_ros.grid import carving
+    from olsd_ros.grid.voxelize import occupancy
+    from olsd_ros.structure.condition import FEATURES, scan_features
+
+    points = read_scan(kitti_seq / "velodyne" / "000000.bin")[:, :3]
+    f = scan_features(points, KITTI)
+    assert f.shape == (len(FEATURES), 32, 32, 16) and f.dtype == np.float32
+    hit, free, unknown, count, fill, low_fill, cmin, cmax, height = f
+    assert np.array_equal(hit > 0, coarse_occupancy(occupancy(points, KITTI), KITTI))
+    assert np.array_equal(free > 0, carving.coarse_tri_state_of_scan(points, KITTI) == carving.FREE)
+    assert np.all(hit + free + unknown == 1.0)
+    assert np.array_equal(count > 0, hit > 0) and np.array_equal(fill > 0, hit > 0)
+    assert np.all(low_fill <= 2 * fill + 1e-6)  # the lower half holds at most all the cell's hits
+    seen = cmin >= 0
+    assert seen.any() and np.all(cmin[seen] <= cmax[seen]) and np.all(cmax[~seen] == -1.0)
+    assert np.all(seen[hit > 0])  # a column with a hit cell has a lowest hit
+    assert np.allclose(height[0, 0], (np.arange(16) + 0.5) / 16)
+
+
+def test_conditional_unet_drop_and_guidance():
+    from olsd_ros.structure.model import as_model_fn
+
+    torch.manual_seed(0)
+    unet = StructureUNet((4, 8), 1, cond_channels=3, groups=4).eval()
+    for p in unet.parameters():  # non-zero outputs so the comparisons below mean something
+        torch.nn.init.normal_(p, std=0.1)
+    x, t = torch.randn(2, 1, 8, 8, 4), torch.tensor([10, 10])
+    cond = torch.randn(1, 3, 8, 8, 4)
+    with torch.no_grad():
+        assert torch.equal(unet(x, t), unet(x, t, torch.zeros(2, 3, 8, 8, 4)))  # None = the dropped condition
+        conditional, uncond = as_model_fn(unet, cond)(x, 10), as_model_fn(unet)(x, 10)
+        assert not torch.allclose(conditional, uncond)
+        guided = as_model_fn(unet, cond, guidance=2.0)(x, 10)
+        assert torch.allclose(guided, uncond + 2.0 * (conditional - uncond), atol=1e-5)
+    with pytest.raises(ValueError, match="condition"):
+        unet(x, t, torch.zeros(2, 2, 8, 8, 4))
+    with pytest.raises(ValueError, match="without condition channels"):
+        StructureUNet((4, 8), 1, groups=4)(x, t, cond.expand(2, -1, -1, -1, -1))
 
 
 def test_config_errors(dataset_root):

@@ -24,7 +24,7 @@ model:
   patch_hidden: 16
   loss: {beta: 0.001, split_weight: 1.0, class_weight_power: 0.2}
 train:
-  steps: 3000
+  steps: 2000
   batch_size: 2
   lr: 0.001
   warmup_steps: 50
