@@ -47,3 +47,12 @@ def check_model_dir(model_dir: str | Path) -> Path:
             f"and weights): train them with `olsd train <stage> --config ...` or point model_dir at trained models"
         )
     return model_dir
+
+
+def stage_dir(path: str | Path, stage: str) -> Path:
+    """The stage directory of `stage` given either that directory or a pipeline model dir holding `stage/`
+    (e.g. models/kitti -> models/kitti/vae); `path` itself when neither holds a config (the loader names it)."""
+    path = Path(path)
+    if not (path / "config.yaml").is_file() and (path / stage / "config.yaml").is_file():
+        return path / stage
+    return path

@@ -181,3 +181,13 @@ def test_no_unpickling_call_anywhere_in_the_package():
     hits = [f"{p.relative_to(ROOT)}:{n}" for p in sorted((ROOT / "olsd_ros").rglob("*.py"))
             for n, line in enumerate(p.read_text().splitlines(), 1) if pattern.search(line)]
     assert hits == []
+
+
+def test_stage_dir_accepts_the_pipeline_folder(tmp_path):
+    from olsd_ros.models_dir import stage_dir
+
+    (tmp_path / "vae").mkdir()
+    (tmp_path / "vae" / "config.yaml").write_text("stage: vae\n")
+    assert stage_dir(tmp_path, "vae") == tmp_path / "vae"
+    assert stage_dir(tmp_path / "vae", "vae") == tmp_path / "vae"
+    assert stage_dir(tmp_path, "lmscnet") == tmp_path  # nothing there: the loader names the missing config

@@ -92,3 +92,22 @@ def test_torchrun_two_processes(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     config, _ = load_model(tmp_path / "ddp" / "model", "toy")
     assert config["provenance"]["world_size"] == 2 and config["provenance"]["steps"] == 20
+
+
+def test_init_from_starts_from_trained_weights_and_records_them(tmp_path):
+    first = Trainer(load_config(write_config(tmp_path / "a.yaml", tmp_path / "a", steps=40)), ToyTask(),
+                    progress=False).fit()
+    cfg = load_config(write_config(tmp_path / "b.yaml", tmp_path / "b", steps=20))
+    trainer = Trainer(cfg, ToyTask(), progress=False)
+    start_mse = trainer.task.evaluate(trainer.model, iter([next(trainer._loader(trainer.val_set, 0, 7))]),
+                                      trainer.device)["mse"]
+    trainer.load_init(first)
+    warm_mse = trainer.task.evaluate(trainer.model, iter([next(trainer._loader(trainer.val_set, 0, 7))]),
+                                     trainer.device)["mse"]
+    assert warm_mse < 0.5 * start_mse  # the trained weights, not a fresh init
+    model_dir = trainer.fit(init_from=None)
+    meta, _ = load_model(model_dir, "toy")
+    init = meta["provenance"]["init_from"]
+    assert init["dir"] == str(first) and init["steps"] == 40 and len(init["sha256"]) == 64
+    with pytest.raises(CheckpointError, match="expected 'toy'"):
+        Trainer(cfg, ToyTask(), progress=False).load_init(HERE.parent / "models" / "kitti" / "vae")

@@ -22,8 +22,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--method", default="olsd", help="olsd (the pipeline), scan (the voxelized input alone) or "
                    "lmscnet (the regression baseline)")
-    p.add_argument("--model", help="model dir: with vae/, structure/, latent/ (olsd), or an "
-                   "lmscnet model dir (e.g. models/kitti/lmscnet)")
+    p.add_argument("--model", help="model dir with vae/, structure/, latent/ (olsd; lmscnet takes its lmscnet/), "
+                   "or an lmscnet stage dir (e.g. models/kitti/lmscnet)")
     p.add_argument("--preset", default="kitti", help="scene preset of the scan baseline (olsd: the model's)")
     p.add_argument("--structure-steps", type=int, default=COMPLETION_STEPS,
                    help=f"DDIM steps of stage 1 ({COMPLETION_STEPS}: the node's default)")

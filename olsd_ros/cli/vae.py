@@ -9,7 +9,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("vae", help="VAE tools")
     sub = p.add_subparsers(dest="vae_command", required=True)
     e = sub.add_parser("eval", help="reconstruct held-out ground truth and score it (JSON on stdout)")
-    e.add_argument("--model", required=True, help="VAE stage directory (config.yaml + model.safetensors)")
+    e.add_argument("--model", required=True, help="VAE stage directory (config.yaml + model.safetensors) or a "
+                   "pipeline model dir holding vae/ (e.g. models/kitti)")
     e.add_argument("--data", required=True, help="root holding sequences/<seq>/voxels/*.label")
     e.add_argument("--sequences", nargs="+", help="sequences to score (default: all under data/sequences)")
     e.add_argument("--frames", type=int, help="score at most this many frames")
@@ -22,6 +23,7 @@ def run_eval(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from olsd_ros.data.ssc_dataset import SemanticGridDataset
+    from olsd_ros.models_dir import stage_dir
     from olsd_ros.spec import get_spec
     from olsd_ros.train.checkpoint import read_config
     from olsd_ros.train.config import resolve_device
@@ -29,8 +31,9 @@ def run_eval(args: argparse.Namespace) -> int:
     from olsd_ros.vae.pretrained import load_vae
 
     device = resolve_device(args.device)
-    spec = get_spec(str(read_config(args.model).get("spec")))
-    model = load_vae(args.model, device, spec.name)
+    model_dir = stage_dir(args.model, "vae")
+    spec = get_spec(str(read_config(model_dir).get("spec")))
+    model = load_vae(model_dir, device, spec.name)
     sequences = args.sequences or sorted(p.name for p in (Path(args.data) / "sequences").iterdir() if p.is_dir())
     data = SemanticGridDataset(args.data, sequences, spec, augment=False)
     n = len(data) if args.frames is None else min(args.frames, len(data))

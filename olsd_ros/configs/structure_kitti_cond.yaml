@@ -30,7 +30,7 @@ model:
   cond_dropout: 0.15
   eval: {timesteps: [50, 250, 500, 750], samples: 2, steps: 5}
 train:
-  steps: 5000
+  steps: 3500
   batch_size: 4
   lr: 0.0005
   weight_decay: 0.01

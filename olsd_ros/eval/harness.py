@@ -29,7 +29,7 @@ from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS, stage_dir
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -140,7 +140,7 @@ def make_predictor(s: EvalSettings) -> Predictor:
 
         if s.model is None:
             raise OlsdError("--method lmscnet needs --model DIR (an `olsd train lmscnet` model dir)")
-        return LMSCNetPredictor.from_pretrained(s.model, s.device, s.max_range)
+        return LMSCNetPredictor.from_pretrained(stage_dir(s.model, "lmscnet"), s.device, s.max_range)
     return OlsdPredictor(s) if s.method == "olsd" else ScanBaseline(s)
 
 
