@@ -2,16 +2,15 @@
 
 Given the scan's fine tri-state (hits OCCUPIED, carved FREE, the rest UNKNOWN) and, where known, the label of
 each hit voxel, a predicted grid keeps its values only where the scan saw nothing: carved voxels become empty,
-labeled hits take their label, and unlabeled hits the model left empty take the class of the nearest labeled
-voxel of the prediction (grown by 3x3x3 neighbourhoods, up to `reach` voxels), else the prediction's most
-common class. The model chooses the class of a geometry-only hit; it never chooses whether it is occupied.
+labeled hits take their label, and unlabeled hits the model left empty take the most common class of their
+labeled 3x3x3 neighbours (grown round by round, up to `reach` voxels), else the prediction's most common
+class. The model chooses the class of a geometry-only hit; it never chooses whether it is occupied.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import torch
-import torch.nn.functional as F
 
 from olsd_ros.grid.carving import FREE, OCCUPIED
 from olsd_ros.taxonomy import IGNORE
@@ -19,21 +18,34 @@ from olsd_ros.taxonomy import IGNORE
 FALLBACK_CLASS = 1
 
 
+_OFFSETS = torch.stack(torch.meshgrid(*[torch.arange(-1, 2)] * 3, indexing="ij"), dim=-1).reshape(-1, 3)
+
+
 def _grow_labels(grid: torch.Tensor, holes: torch.Tensor, reach: int) -> torch.Tensor:
-    """uint8 [S, X, Y, Z] with each hole voxel set to a neighbouring label (largest id of the 3x3x3 neighbours
-    holding one, repeated up to `reach` times), 0 where none is that close."""
-    labels = grid.clone()
-    labels[(labels == IGNORE)] = 0
+    """uint8 [S, X, Y, Z] with each hole voxel set to the most common label among its 3x3x3 neighbours (holes
+    filled in one round count in the next; up to `reach` rounds), 0 where no label is that close. Works on the
+    hole voxels only: cost grows with their number, not the grid's."""
     filled = torch.zeros_like(grid)
-    todo = holes.clone()
-    for _ in range(reach):
-        if not todo.any():
-            break
-        grown = F.max_pool3d(labels[:, None].float(), 3, stride=1, padding=1)[:, 0].to(torch.uint8)
-        take = todo & (grown > 0)
-        filled[take] = grown[take]
-        labels = torch.where(labels > 0, labels, grown)
-        todo &= ~take
+    size = torch.tensor(grid.shape[1:], device=grid.device)
+    offsets = _OFFSETS.to(grid.device)
+    num_classes = int(grid[grid != IGNORE].max()) + 1 if (grid != IGNORE).any() else 1
+    for s in range(grid.shape[0]):
+        labels = torch.where(grid[s] == IGNORE, torch.zeros_like(grid[s]), grid[s])
+        todo = holes[s].nonzero()
+        for _ in range(reach):
+            if not len(todo) or num_classes < 2:
+                break
+            nb = todo[:, None, :] + offsets[None]
+            inside = ((nb >= 0) & (nb < size)).all(-1)
+            nb = nb.clamp(min=torch.zeros_like(size), max=size - 1)
+            vals = torch.where(inside, labels[nb[..., 0], nb[..., 1], nb[..., 2]], 0).long()
+            votes = torch.nn.functional.one_hot(vals, num_classes)[..., 1:].sum(1)  # [H, C-1], empty not voting
+            best = votes.argmax(1).to(torch.uint8) + 1
+            take = votes.max(1).values > 0
+            hit = todo[take]
+            filled[s, hit[:, 0], hit[:, 1], hit[:, 2]] = best[take]
+            labels[hit[:, 0], hit[:, 1], hit[:, 2]] = best[take]
+            todo = todo[~take]
     return filled
 
 
