@@ -21,6 +21,9 @@ CONDITIONING_MODES = ("auto", "learned", "blend", "both")
 `blend` (the paper's training-free blending of the known cells), `both`; `auto`: learned where the structure
 model is scan-conditioned, else blend."""
 COMPLETION_CONDITIONING = "auto"
+COMPLETION_MIN_SEEN = 0.0
+"""Share of a non-empty coarse cell's voxels the scan must have seen (hit or carved) for stage 2 to pin its latent
+to the encoding of its hits; below it, stage 2 completes the cell (and the hits stay pinned voxel by voxel)."""
 
 
 def shipped_models_root() -> Path:

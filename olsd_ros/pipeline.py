@@ -25,12 +25,13 @@ from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.observation import enforce_observation
-from olsd_ros.latent.blend import known_latents
+from olsd_ros.latent.blend import known_latents, seen_share
 from olsd_ros.latent.graphs import latent_graphs
 from olsd_ros.latent.model import LatentModel
 from olsd_ros.models_dir import (
     COMPLETION_CONDITIONING,
     COMPLETION_MASK_MODE,
+    COMPLETION_MIN_SEEN,
     COMPLETION_STEPS,
     CONDITIONING_MODES,
     check_model_dir,
@@ -76,6 +77,7 @@ class SamplingOptions:
     num_samples: int = 1
     conditioning: str = COMPLETION_CONDITIONING
     guidance: float = 1.0
+    min_seen: float = COMPLETION_MIN_SEEN
 
 
 class _Timer:
@@ -181,10 +183,11 @@ class CompletionPipeline:
         return self.vae.to_grid(decoded, (b, *self.spec.grid))
 
     def _run(self, state: np.ndarray | None, known_grid: np.ndarray | None, opts: SamplingOptions,
-             timer: _Timer, features: np.ndarray | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+             timer: _Timer, features: np.ndarray | None = None,
+             fine: np.ndarray | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """(grids uint8 [S, X, Y, Z], split grids bool [S, 32, 32, 16]) given a coarse tri-state (None: nothing
         known), a known semantic grid for the latent blending (None: no semantics known) and the scan features
-        float32 [K, 32, 32, 16] of a learned conditioning."""
+        float32 [K, 32, 32, 16] of a learned conditioning; fine: the scan's fine tri-state (for opts.min_seen)."""
         gen = self._generator(opts.seed)
         mode = self.conditioning(opts.conditioning)
         with timer("structure"):
@@ -201,10 +204,11 @@ class CompletionPipeline:
                 if state is not None:  # a cell holding a hit is occupied, whatever the model says
                     split = split | torch.from_numpy(state == carving.OCCUPIED).to(split.device)
         tri = state if state is not None and opts.mask_mode == "tristate" else None
-        return self._semantics(split, known_grid, tri, opts, timer, gen), split
+        return self._semantics(split, known_grid, tri, opts, timer, gen, fine), split
 
     def _semantics(self, split: torch.Tensor, known_grid: np.ndarray | None, coarse_state: np.ndarray | None,
-                   opts: SamplingOptions, timer: _Timer, gen: torch.Generator) -> torch.Tensor:
+                   opts: SamplingOptions, timer: _Timer, gen: torch.Generator,
+                   fine: np.ndarray | None = None) -> torch.Tensor:
         """Stage 2 and decoding on split grids bool [S, 32, 32, 16] -> uint8 grids [S, X, Y, Z]."""
         s = split.shape[0]
         with timer("graph"):
@@ -215,7 +219,8 @@ class CompletionPipeline:
             else:
                 grid = torch.from_numpy(known_grid).to(self.device)[None].expand(s, -1, -1, -1).contiguous()
                 state = None if coarse_state is None else torch.from_numpy(coarse_state)[None].expand(s, -1, -1, -1)
-                x_ref, mask = known_latents(self.vae, grid, graphs, state)
+                seen = None if fine is None else seen_share(torch.from_numpy(fine)[None], self.spec.coarse_factor)
+                x_ref, mask = known_latents(self.vae, grid, graphs, state, seen, opts.min_seen)
                 z = self.latent.complete(graphs, x_ref, mask, opts.latent_steps, opts.repaint, gen)
         with timer("decode"), torch.no_grad():
             return self._decode(graphs, z)
@@ -237,7 +242,7 @@ class CompletionPipeline:
                  mask_mode: str = COMPLETION_MASK_MODE, seed: int = 0, repaint: RePaint | None = None,
                  num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True,
                  structure: np.ndarray | None = None, conditioning: str = COMPLETION_CONDITIONING,
-                 guidance: float = 1.0, segment: bool = True) -> Completion:
+                 guidance: float = 1.0, segment: bool = True, min_seen: float = COMPLETION_MIN_SEEN) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
         Stage 1 is conditioned on the scan's coarse evidence and / or blended with its coarse cells
@@ -247,14 +252,15 @@ class CompletionPipeline:
         labels the hit voxels first and those labels take the same path. keep_observed (the default; off only
         for ablations) applies the observation to the decoded grids: every hit voxel occupied (with its label
         where known, else a class the prediction gives nearby), every voxel carved by the scan's rays
-        (mask_mode tristate) empty. A scan with no point inside the volume degrades to generation (and says so
-        in `notes`).
+        (mask_mode tristate) empty. min_seen: a non-empty cell's latent is pinned to its encoded hits only when
+        the scan saw at least this share of its voxels (else stage 2 completes it). A scan with no point inside
+        the volume degrades to generation (and says so in `notes`).
         structure: bool [32, 32, 16] a given coarse occupancy (e.g. the ground truth's, the paper's semantic
         completion protocol) replaces stage 1.
         """
         t0, notes = time.perf_counter(), []
         opts = SamplingOptions(structure_steps, latent_steps, check_mode(mask_mode), repaint, seed, num_samples,
-                               conditioning, guidance)
+                               conditioning, guidance, min_seen)
         mode = self.conditioning(conditioning)
         if conditioning == "auto" and mode == "blend":
             notes.append("structure model not scan-conditioned: stage 1 blends the scan's coarse cells")
@@ -283,10 +289,10 @@ class CompletionPipeline:
             notes.append("hit voxels labeled by the segmentation front end (the scan has no labels)")
         known = observed if ((observed > 0) & (observed != IGNORE)).any() else None
         if structure is None:
-            grids, split = self._run(state, known, opts, timer, features)
+            grids, split = self._run(state, known, opts, timer, features, fine)
         else:
             split = torch.from_numpy(self._checked_structure(structure))[None].expand(num_samples, -1, -1, -1)
-            grids = self._semantics(split, known, None, opts, timer, self._generator(seed))
+            grids = self._semantics(split, known, None, opts, timer, self._generator(seed), fine)
         if keep_observed:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)

@@ -173,6 +173,16 @@ def test_known_latents_mark_observed_nodes(world):
     for r in torch.nonzero(expected).squeeze(1)[:20].tolist():
         assert torch.equal(x_ref[r], posterior.mean[lookup[(5, int(keys[r]))]])
 
+    seen = torch.zeros(1, 32, 32, 16)
+    seen[0, :4] = 0.9  # the scan saw 90% of the voxels of cells x < 4, 10% elsewhere
+    seen[0, 4:] = 0.1
+    _, mask_seen = known_latents(world["vae"], partial[None], graphs, seen=seen, min_seen=0.5)
+    assert torch.equal(mask_seen[:, 0] > 0, expected & (torch.zeros(g.num_nodes, dtype=torch.bool).index_put(
+        (torch.nonzero(at5).squeeze(1),), coord5[:, 0] < 4)))
+    assert (mask_seen > 0).sum() < (mask > 0).sum()
+    _, mask_all = known_latents(world["vae"], partial[None], graphs, seen=seen, min_seen=0.0)
+    assert torch.equal(mask_all, mask)
+
     state = torch.full((32, 32, 16), UNKNOWN, dtype=torch.uint8)
     state[:, :16] = FREE  # carved free space at y < 16 coarse cells ...
     state[cell_in] = OCCUPIED  # ... except where hits are

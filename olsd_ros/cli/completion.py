@@ -87,7 +87,8 @@ def run_complete(args: argparse.Namespace) -> int:
         labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
     result = pipeline.complete(scan[:, :3], labels, args.structure_steps, args.latent_steps, args.mask_mode,
                                args.seed, _repaint(args), args.samples, args.max_range,
-                               conditioning=args.conditioning, guidance=args.guidance, segment=not args.no_segment)
+                               conditioning=args.conditioning, guidance=args.guidance, segment=not args.no_segment,
+                               min_seen=args.min_seen)
     return _write(args, pipeline, result, "completion")
 
 

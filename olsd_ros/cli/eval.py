@@ -9,7 +9,13 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS, CONDITIONING_MODES
+from olsd_ros.models_dir import (
+    COMPLETION_CONDITIONING,
+    COMPLETION_MASK_MODE,
+    COMPLETION_MIN_SEEN,
+    COMPLETION_STEPS,
+    CONDITIONING_MODES,
+)
 
 if TYPE_CHECKING:
     from olsd_ros.eval.harness import EvalSettings
@@ -63,6 +69,9 @@ def add_conditioning_args(p: argparse.ArgumentParser) -> None:
                    "auto (default): learned when the structure model is scan-conditioned, else blend")
     p.add_argument("--guidance", type=float, default=1.0, help="classifier-free guidance scale of a learned "
                    "conditioning (1: none)")
+    p.add_argument("--min-seen", type=float, default=COMPLETION_MIN_SEEN, help="stage 2 pins a cell's latent to "
+                   "its encoded hits only when the scan saw this share of its voxels (default "
+                   f"{COMPLETION_MIN_SEEN}; 0: every non-empty cell)")
     p.add_argument("--no-segment", action="store_true", help="olsd without scan labels: do not label the hit "
                    "voxels with the model dir's segmentation front end (segment/)")
 
@@ -76,7 +85,7 @@ def settings(args: argparse.Namespace) -> EvalSettings:
     return EvalSettings(args.input, args.out, method=args.method, model=args.model, preset=args.preset,
                         structure_steps=args.structure_steps, latent_steps=args.latent_steps,
                         mask_mode=args.mask_mode, conditioning=args.conditioning, guidance=args.guidance,
-                        segment=not args.no_segment, use_labels=args.use_labels,
+                        segment=not args.no_segment, min_seen=args.min_seen, use_labels=args.use_labels,
                         keep_observed=not args.no_keep_observed,
                         structure=args.structure,
                         seed=args.seed, max_range=args.max_range, device=args.device, frames=args.frames,

@@ -29,7 +29,13 @@ from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS, stage_dir
+from olsd_ros.models_dir import (
+    COMPLETION_CONDITIONING,
+    COMPLETION_MASK_MODE,
+    COMPLETION_MIN_SEEN,
+    COMPLETION_STEPS,
+    stage_dir,
+)
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -52,6 +58,7 @@ class EvalSettings:
     conditioning: str = COMPLETION_CONDITIONING
     guidance: float = 1.0
     segment: bool = True
+    min_seen: float = COMPLETION_MIN_SEEN
     use_labels: bool = False
     keep_observed: bool = True
     structure: str = "predicted"
@@ -101,7 +108,8 @@ class OlsdPredictor:
         s = self.s
         c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
                                    max_range=s.max_range, keep_observed=s.keep_observed, structure=structure,
-                                   conditioning=s.conditioning, guidance=s.guidance, segment=s.segment)
+                                   conditioning=s.conditioning, guidance=s.guidance, segment=s.segment,
+                                   min_seen=s.min_seen)
         return Prediction(c.grid, c.timings_ms, c.notes)
 
 
@@ -154,7 +162,7 @@ def setting_of(s: EvalSettings) -> dict[str, Any]:
         "structure_steps": s.structure_steps if olsd else None, "latent_steps": s.latent_steps if olsd else None,
         "mask_mode": s.mask_mode if olsd else None, "keep_observed": s.keep_observed if olsd else None,
         "conditioning": s.conditioning if olsd else None, "guidance": s.guidance if olsd else None,
-        "segment": s.segment if olsd else None,
+        "segment": s.segment if olsd else None, "min_seen": s.min_seen if olsd else None,
         "structure": s.structure,
         "seed": s.seed if olsd else None,
         "device": s.device if learned else None, "use_labels": s.use_labels, "semantic": s.semantic,
