@@ -13,8 +13,8 @@ COMPLETION_STEPS = 3
 """DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): the
 fastest measured without a loss in held-out IoU / mIoU against 5-50 steps (docs/benchmark.md)."""
 COMPLETION_MASK_MODE = "tristate"
-"""What the scan pins in the shipped setting: hit cells and ray-carved free cells (held-out IoU 0.40 vs 0.30
-with hits only, for ~0.2 s of carving; docs/benchmark.md)."""
+"""What the scan pins in the shipped setting: hit voxels and ray-carved free voxels (projective carving,
+grid/carving.py; the first benchmark: held-out IoU 0.40 vs 0.30 with hits only; docs/benchmark.md)."""
 
 CONDITIONING_MODES = ("auto", "learned", "blend", "both")
 """How stage 1 uses the scan: `learned` (a scan-conditioned model takes the scan's coarse evidence as input),

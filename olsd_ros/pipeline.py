@@ -273,12 +273,13 @@ class CompletionPipeline:
                 observed = vz.semantic_grid(pts, labels, self.spec)
         with timer("carve"):
             tristate, learned = opts.mask_mode == "tristate", mode in ("learned", "both")
-            carved = carving.coarse_tri_state_of_scan(pts, self.spec, max_range) if tristate or learned else None
+            fine = carving.fine_tri_state(pts, self.spec, max_range) if tristate or learned else None
+            carved = None if fine is None else carving.coarse_tri_state(fine, self.spec)
             hits = np.where(vz.coarse_occupancy(observed > 0, self.spec), carving.OCCUPIED, carving.UNKNOWN)
             state = carved if tristate else hits.astype(np.uint8)
             features = scan_features(pts, self.spec, max_range, carved) if learned else None
-            fine = (carving.fine_tri_state(pts, self.spec, max_range) if tristate else
-                    np.where(observed > 0, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8))
+            if not tristate:  # hits only: nothing carved is applied
+                fine = np.where(observed > 0, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8)
         if not (observed > 0).any():
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
             grids, split = self._run(None, None, opts, timer)

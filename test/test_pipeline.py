@@ -53,7 +53,7 @@ def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
 def test_tristate_blending_keeps_carved_cells_free(pipeline, scan, conditioning):
     points, labels = scan
     result = pipeline.complete(points, labels, 3, 3, mask_mode="tristate", seed=0, conditioning=conditioning)
-    state = carving.coarse_tri_state_of_scan(points, KITTI)
+    state = carving.coarse_tri_state(carving.fine_tri_state(points, KITTI), KITTI)
     assert not result.split_grid[state == carving.FREE].any()
     assert result.split_grid[state == carving.OCCUPIED].all()
 

@@ -95,6 +95,21 @@ def test_ray_carving_real_scan_consistent(kitti_seq):
     assert free[:, :, 0].sum() < 0.01 * free.sum()
 
 
+def test_projective_carving_agrees_with_ray_traversal(kitti_seq):
+    """The online fine carving (range-image test): hits exact, >= 97% of the voxels as the ray traversal, free
+    voxels almost all in the traversal's free space too, and a single ray carves only in front of its hit."""
+    scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")
+    exact, fast = carving.tri_state(scan, KITTI), carving.fine_tri_state(scan, KITTI)
+    assert np.array_equal(fast == carving.OCCUPIED, exact == carving.OCCUPIED)
+    assert (fast == exact).mean() >= 0.97
+    free = fast == carving.FREE
+    assert free.sum() > 100_000 and (exact[free] == carving.FREE).mean() >= 0.9
+    one = carving.fine_tri_state(np.array([[10.1, 0.1, 0.1]]), KITTI)
+    carved = np.argwhere(one == carving.FREE)
+    assert one[50, 128, 10] == carving.OCCUPIED and len(carved) >= 10  # voxels whose centre is in the ray's bin
+    assert (carved[:, 0] < 50).all() and (np.abs(carved[:, 1:] - [128, 10]) <= 1).all()  # in front, on the ray
+
+
 def test_coarse_carving_of_a_scan_matches_the_fine_carving(kitti_seq):
     """The online coarse carving: the same OCCUPIED cells, >= 99% of all cells as carving at the fine level."""
     scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")

@@ -30,7 +30,7 @@ model:
   clip: 4.0                        # x0 clip (scaled units) while sampling: latents are unit std
   eval: {timesteps: [50, 250, 500, 750], samples: 1, steps: 10}
 train:
-  steps: 1500
+  steps: 1000
   batch_size: 2
   lr: 0.0005
   weight_decay: 0.01

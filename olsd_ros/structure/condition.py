@@ -1,7 +1,7 @@
 """The scan's coarse evidence as condition channels of stage 1: float32 [C, cx, cy, cz] per scan.
 
 Channels (`FEATURES`, in this order), all in about [-1, 1.5]:
-  hit, free, unknown   one-hot coarse tri-state (ray carving at the coarse level, `coarse_tri_state_of_scan`)
+  hit, free, unknown   one-hot coarse tri-state (`coarse_tri_state` of the projective fine carving)
   points               log(1 + points in the cell) / log(1 + 256)
   fill, fill_low       share of the cell's voxels holding a point; the same over its lower half of z layers
   column_min/max       lowest / highest hit voxel of the cell's column (x, y), as a share of the grid height;
@@ -39,7 +39,9 @@ def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
     coarse_state: uint8 [cx, cy, cz] tri-state if already carved (saves the carving).
     """
     idx, _ = vz.voxel_indices(points, spec)
-    state = carving.coarse_tri_state_of_scan(points, spec, max_range) if coarse_state is None else coarse_state
+    if coarse_state is None:
+        coarse_state = carving.coarse_tri_state(carving.fine_tri_state(points, spec, max_range), spec)
+    state = coarse_state
     (cx, cy, cz), (fx, fy, fz) = spec.coarse, spec.coarse_factor
     cells = idx // np.asarray(spec.coarse_factor)
     counts = np.bincount(vz.linear_index(cells, spec.coarse), minlength=cx * cy * cz).reshape(spec.coarse)
