@@ -39,7 +39,7 @@ from olsd_ros.models_dir import (
 from olsd_ros.segment.model import STAGE as SEGMENT_STAGE
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec, get_spec
-from olsd_ros.structure.condition import scan_features
+from olsd_ros.structure.condition import coarse_state_of_scan, scan_features
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
@@ -273,8 +273,8 @@ class CompletionPipeline:
                 observed = vz.semantic_grid(pts, labels, self.spec)
         with timer("carve"):
             tristate, learned = opts.mask_mode == "tristate", mode in ("learned", "both")
-            fine = carving.fine_tri_state(pts, self.spec, max_range) if tristate or learned else None
-            carved = None if fine is None else carving.coarse_tri_state(fine, self.spec)
+            fine = carving.fine_tri_state(pts, self.spec, max_range) if tristate else None
+            carved = coarse_state_of_scan(pts, self.spec, max_range) if tristate or learned else None
             hits = np.where(vz.coarse_occupancy(observed > 0, self.spec), carving.OCCUPIED, carving.UNKNOWN)
             state = carved if tristate else hits.astype(np.uint8)
             features = scan_features(pts, self.spec, max_range, carved) if learned else None

@@ -10,6 +10,7 @@ from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
+from olsd_ros.structure.condition import coarse_state_of_scan
 
 STAGES = {"voxelize", "carve", "structure", "graph", "latent", "decode", "observe", "total"}
 
@@ -53,7 +54,7 @@ def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
 def test_tristate_blending_keeps_carved_cells_free(pipeline, scan, conditioning):
     points, labels = scan
     result = pipeline.complete(points, labels, 3, 3, mask_mode="tristate", seed=0, conditioning=conditioning)
-    state = carving.coarse_tri_state(carving.fine_tri_state(points, KITTI), KITTI)
+    state = coarse_state_of_scan(points, KITTI)
     assert not result.split_grid[state == carving.FREE].any()
     assert result.split_grid[state == carving.OCCUPIED].all()
 

@@ -116,8 +116,10 @@ def test_scan_features_of_a_real_scan(kitti_seq):
     assert f.shape == (len(FEATURES), 32, 32, 16) and f.dtype == np.float32
     hit, free, unknown, count, fill, low_fill, cmin, cmax, height = f
     assert np.array_equal(hit > 0, coarse_occupancy(occupancy(points, KITTI), KITTI))
-    coarse = carving.coarse_tri_state(carving.fine_tri_state(points, KITTI), KITTI)
-    assert np.array_equal(free > 0, coarse == carving.FREE)
+    from olsd_ros.structure.condition import FEATURE_REACH
+
+    fine = carving.fine_tri_state(points, KITTI, reach=FEATURE_REACH)
+    assert np.array_equal(free > 0, carving.coarse_tri_state(fine, KITTI) == carving.FREE)
     assert np.all(hit + free + unknown == 1.0)
     assert np.array_equal(count > 0, hit > 0) and np.array_equal(fill > 0, hit > 0)
     assert np.all(low_fill <= 2 * fill + 1e-6)  # the lower half holds at most all the cell's hits

@@ -96,13 +96,15 @@ def test_ray_carving_real_scan_consistent(kitti_seq):
 
 
 def test_projective_carving_agrees_with_ray_traversal(kitti_seq):
-    """The online fine carving (range-image test): hits exact, >= 97% of the voxels as the ray traversal, free
-    voxels almost all in the traversal's free space too, and a single ray carves only in front of its hit."""
+    """The online fine carving (range-image test): hits exact, >= 95% of the voxels as the ray traversal, its free
+    voxels almost all free for the traversal too (it is the more conservative: the ground between rings stays
+    unknown), and a single ray carves only in front of its hit."""
     scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")
     exact, fast = carving.tri_state(scan, KITTI), carving.fine_tri_state(scan, KITTI)
     assert np.array_equal(fast == carving.OCCUPIED, exact == carving.OCCUPIED)
-    assert (fast == exact).mean() >= 0.97
+    assert (fast == exact).mean() >= 0.95
     free = fast == carving.FREE
+    assert free.sum() < (exact == carving.FREE).sum()
     assert free.sum() > 100_000 and (exact[free] == carving.FREE).mean() >= 0.9
     one = carving.fine_tri_state(np.array([[10.1, 0.1, 0.1]]), KITTI)
     carved = np.argwhere(one == carving.FREE)

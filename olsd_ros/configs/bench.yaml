@@ -7,7 +7,7 @@ quality: quality
 settings:
   default: {structure_steps: 3, latent_steps: 3}
   quality: {structure_steps: 20, latent_steps: 20}
-steps_sweep: [3, 5, 10, 20, 50]   # DDIM steps of both stages
+steps_sweep: [1, 2, 3, 5, 10, 20]   # DDIM steps of both stages (1: the one-step x0 estimate)
 sweep_frames: 2                # GT frames per held-out sequence in the sweep
 scenes:
   kitti:

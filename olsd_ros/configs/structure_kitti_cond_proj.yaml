@@ -1,7 +1,8 @@
 # Fine-tune of structure_kitti_cond.yaml's model on the scan features as the pipeline now computes them (the coarse
 # tri-state from the projective fine carving, ~10x faster than the coarse ray carving the first run saw):
 #   olsd train structure --config olsd_ros/configs/structure_kitti_cond_proj.yaml --init-from runs/structure_kitti_cond/model
-# Data: as structure_kitti_cond.yaml.
+# Data: as structure_kitti_cond.yaml. Dropout 0.1: the first run overfit its 50 frames (held-out coarse IoU 0.47
+# at step 1250, 0.44 at 3500).
 stage: structure
 spec: kitti
 seed: 0
@@ -17,7 +18,7 @@ model:
   channels: [16, 32, 64]
   blocks_per_level: 1
   groups: 8
-  dropout: 0.0
+  dropout: 0.1
   num_train_timesteps: 1000
   beta_schedule: cosine
   prediction_type: sample

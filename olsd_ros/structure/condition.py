@@ -1,7 +1,8 @@
 """The scan's coarse evidence as condition channels of stage 1: float32 [C, cx, cy, cz] per scan.
 
 Channels (`FEATURES`, in this order), all in about [-1, 1.5]:
-  hit, free, unknown   one-hot coarse tri-state (`coarse_tri_state` of the projective fine carving)
+  hit, free, unknown   one-hot coarse tri-state (`coarse_tri_state` of the projective fine carving with
+                       neighbour reach FEATURE_REACH, the carving the shipped model was trained on)
   points               log(1 + points in the cell) / log(1 + 256)
   fill, fill_low       share of the cell's voxels holding a point; the same over its lower half of z layers
   column_min/max       lowest / highest hit voxel of the cell's column (x, y), as a share of the grid height;
@@ -18,6 +19,7 @@ from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.spec import SceneSpec
 
+FEATURE_REACH = 0
 FEATURES = ("hit", "free", "unknown", "points", "fill", "fill_low", "column_min", "column_max", "height")
 
 
@@ -32,6 +34,11 @@ def _column_extremes(occ: np.ndarray, spec: SceneSpec) -> tuple[np.ndarray, np.n
     return low, high
 
 
+def coarse_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0) -> np.ndarray:
+    """uint8 [cx, cy, cz] coarse tri-state of the scan features (and of stage 1's blending)."""
+    return carving.coarse_tri_state(carving.fine_tri_state(points, spec, max_range, FEATURE_REACH), spec)
+
+
 def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
                   coarse_state: np.ndarray | None = None) -> np.ndarray:
     """float32 [len(FEATURES), cx, cy, cz] of points [N, >=3] (sensor frame, m; finite, within max_range).
@@ -40,7 +47,7 @@ def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
     """
     idx, _ = vz.voxel_indices(points, spec)
     if coarse_state is None:
-        coarse_state = carving.coarse_tri_state(carving.fine_tri_state(points, spec, max_range), spec)
+        coarse_state = coarse_state_of_scan(points, spec, max_range)
     state = coarse_state
     (cx, cy, cz), (fx, fy, fz) = spec.coarse, spec.coarse_factor
     cells = idx // np.asarray(spec.coarse_factor)
