@@ -46,7 +46,7 @@ def test_rows_tables_and_pictures(first_run):
     out, bench = first_run
     rows = bench["rows"]["kitti"]
     assert list(rows) == ["olsd fast", "olsd fast, blend", "olsd fast, both", "olsd fast, guidance 2",
-                          "olsd fast, no front end", "olsd slow",
+                          "olsd fast, min-seen 0.5", "olsd fast, no front end", "olsd slow",
                           "olsd fast, hits only", "scan alone", "oracle labels: olsd fast+labels",
                           "oracle labels: scan+labels", "oracle structure: olsd fast+labels",
                           "oracle structure: scan+labels", "steps 1", "steps 3"]

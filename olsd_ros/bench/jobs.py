@@ -62,6 +62,7 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
         rows[f"olsd {cfg.default}, blend"] = (*_olsd(scene, default, "--conditioning", "blend"), *seed)
         rows[f"olsd {cfg.default}, both"] = (*_olsd(scene, default, "--conditioning", "both"), *seed)
         rows[f"olsd {cfg.default}, guidance 2"] = (*_olsd(scene, default, "--guidance", "2"), *seed)
+    rows[f"olsd {cfg.default}, min-seen 0.5"] = (*_olsd(scene, default, "--min-seen", "0.5"), *seed)
     if (Path(scene.models) / "segment" / "config.yaml").is_file():
         rows[f"olsd {cfg.default}, no front end"] = (*_olsd(scene, default, "--no-segment"), *seed)
     rows[f"olsd {cfg.quality}"] = (*_olsd(scene, quality), *seed)

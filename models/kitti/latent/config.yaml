@@ -19,24 +19,24 @@ model:
   clip: 4.0
   scale:
     mean:
-    - -0.25824566476700794
-    - -0.018254556339695426
-    - -0.6165320846256118
-    - -0.2809035466551706
-    - -0.08623822800007303
-    - 0.11001552399031286
-    - 0.1277439756842148
-    - 0.183540167870934
-    - 0.04435438903357253
-    - -0.5708321513955454
-    - -0.5251193895317318
-    - 0.14770461479023583
-    - -0.3429706491742375
-    - 0.105474181956437
-    - 0.011299755077010596
-    - -0.4270248628250844
-    std: 1.7230723075480676
-  vae_sha256: 4f24b9fb4d4aa4f1dc2380aad4ff78445deaf1be4349ed9aa7de27eb876be84e
+    - -0.010027417296744731
+    - 0.02727401917592907
+    - -0.29537740580551836
+    - -0.2080499507914247
+    - -0.14402898142696008
+    - -0.051645848287868903
+    - -0.09276558940380045
+    - 0.09879478510089179
+    - -0.09713005006773388
+    - -0.5339844115517894
+    - -0.3207869419058611
+    - -0.09515114705362737
+    - -0.21689134015700687
+    - 0.19556785552273523
+    - -0.09262990410223956
+    - -0.2730393486224455
+    std: 1.4173681803777258
+  vae_sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
   eval:
     timesteps:
     - 50
@@ -46,17 +46,17 @@ model:
     samples: 1
     steps: 10
 provenance:
-  steps: 1500
+  steps: 1000
   seed: 0
-  wall_time_s: 2372.9
+  wall_time_s: 712.4
   world_size: 1
   device: cpu
   data:
-    vae: runs/vae_kitti/model
+    vae: runs/vae_kitti_long/model
     root: data/synth_kitti_train
-    cache: runs/latent_cache_kitti_train
+    cache: runs/latent_cache_kitti_long_train
     val_root: data/synth_kitti_val
-    val_cache: runs/latent_cache_kitti_val
+    val_cache: runs/latent_cache_kitti_long_val
     train_sequences:
     - '00'
     - '01'
@@ -69,7 +69,7 @@ provenance:
     - '01'
     - '02'
   train:
-    steps: 1500
+    steps: 1000
     batch_size: 2
     lr: 0.0005
     weight_decay: 0.01
@@ -79,15 +79,38 @@ provenance:
     warmup_steps: 50
     grad_clip: 1.0
     ema_decay: 0.99
-    num_workers: 1
+    num_workers: 0
     eval_every: 200
     ckpt_every: 100
     log_every: 25
     eval_batches: 4
-  git_revision: e073962106944df3908c19f62014af40a2c04570
+  git_revision: 980b3674d29cff62666b571edb94f72c790097a6-dirty
   torch: 2.13.0+cpu
-  date: '2026-12-14T04:08:52Z'
+  date: '2026-12-15T04:50:15Z'
+  init_from:
+    dir: models/kitti/latent
+    sha256: aa5555a48cf0b5a34dce9d1ef4fbef26513bc0fe3680664fa25d1dc89f375a51
+    steps: 1500
+    wall_time_s: 2372.9
+    data:
+      vae: runs/vae_kitti/model
+      root: data/synth_kitti_train
+      cache: runs/latent_cache_kitti_train
+      val_root: data/synth_kitti_val
+      val_cache: runs/latent_cache_kitti_val
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      - '05'
+      val_sequences:
+      - '00'
+      - '01'
+      - '02'
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: aa5555a48cf0b5a34dce9d1ef4fbef26513bc0fe3680664fa25d1dc89f375a51
+  sha256: 890c9d5bf934f650921257bd524f9d90f8a8feb0a5ec670230b90f08e38752e9

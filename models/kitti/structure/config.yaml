@@ -7,22 +7,33 @@ model:
   - 64
   blocks_per_level: 1
   groups: 8
-  dropout: 0.0
+  dropout: 0.1
   coarse:
   - 32
   - 32
   - 16
   num_train_timesteps: 1000
-  beta_schedule: linear
+  beta_schedule: cosine
   beta_start: 0.0001
   beta_end: 0.02
-  prediction_type: epsilon
+  prediction_type: sample
   spacing: trailing
   clip: 1.0
+  condition:
+  - hit
+  - free
+  - unknown
+  - points
+  - fill
+  - fill_low
+  - column_min
+  - column_max
+  - height
+  cond_dropout: 0.15
 provenance:
-  steps: 1200
+  steps: 1000
   seed: 0
-  wall_time_s: 1029.8
+  wall_time_s: 1139.7
   world_size: 1
   device: cpu
   data:
@@ -37,25 +48,42 @@ provenance:
     - '05'
     augment: true
   train:
-    steps: 1200
+    steps: 1000
     batch_size: 4
-    lr: 0.0005
+    lr: 0.00025
     weight_decay: 0.01
     betas:
     - 0.9
     - 0.99
-    warmup_steps: 100
+    warmup_steps: 20
     grad_clip: 1.0
     ema_decay: 0.995
-    num_workers: 1
-    eval_every: 400
-    ckpt_every: 250
+    num_workers: 0
+    eval_every: 250
+    ckpt_every: 100
     log_every: 25
-    eval_batches: 4
-  git_revision: abd46ed69faaaafb3e5378295cfbcbcd38d08aa4
+    eval_batches: 3
+  git_revision: 980b3674d29cff62666b571edb94f72c790097a6-dirty
   torch: 2.13.0+cpu
-  date: '2026-12-14T01:47:51Z'
+  date: '2026-12-15T04:39:06Z'
+  init_from:
+    dir: runs/structure_kitti_cond/model
+    sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
+    steps: 3500
+    wall_time_s: 2938.1
+    data:
+      root: data/synth_kitti_train
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      val_sequences:
+      - '05'
+      augment: true
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: ac2d3b7d380a7c198887344703114580cc1da6d424a06426a6e51a9471f18fcc
+  sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457

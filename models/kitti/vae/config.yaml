@@ -20,33 +20,33 @@ model:
   loss:
     beta: 0.001
     split_weight: 1.0
-    class_weight_power: 0.5
+    class_weight_power: 0.2
     weight_frames: 16
     class_weights:
-    - 0.51326
-    - 1.83547
-    - 12.34425
-    - 36.74281
-    - 36.74281
-    - 36.74281
-    - 13.35128
-    - 36.74281
-    - 36.74281
-    - 1.15816
-    - 2.34853
-    - 1.57849
-    - 36.74281
-    - 2.11182
-    - 4.89821
-    - 0.90599
-    - 4.39358
-    - 1.56746
-    - 5.03877
-    - 22.24619
+    - 0.80529
+    - 1.34065
+    - 2.87343
+    - 4.44513
+    - 4.44513
+    - 4.44513
+    - 2.965
+    - 4.44513
+    - 4.44513
+    - 1.11512
+    - 1.47956
+    - 1.26215
+    - 4.44513
+    - 1.418
+    - 1.98532
+    - 1.0108
+    - 1.90083
+    - 1.25862
+    - 2.00791
+    - 3.63678
 provenance:
-  steps: 800
-  seed: 0
-  wall_time_s: 1304.0
+  steps: 2000
+  seed: 1
+  wall_time_s: 4183.9
   world_size: 1
   device: cpu
   data:
@@ -67,25 +67,48 @@ provenance:
     - 128
     - 128
   train:
-    steps: 800
+    steps: 2000
     batch_size: 2
-    lr: 0.002
+    lr: 0.001
     weight_decay: 0.01
     betas:
     - 0.9
     - 0.99
-    warmup_steps: 100
+    warmup_steps: 50
     grad_clip: 1.0
-    ema_decay: 0.99
-    num_workers: 1
-    eval_every: 200
+    ema_decay: 0.995
+    num_workers: 0
+    eval_every: 250
     ckpt_every: 100
     log_every: 10
-    eval_batches: 6
-  git_revision: abd46ed69faaaafb3e5378295cfbcbcd38d08aa4
+    eval_batches: 3
+  git_revision: 980b3674d29cff62666b571edb94f72c790097a6-dirty
   torch: 2.13.0+cpu
-  date: '2026-12-14T01:52:04Z'
+  date: '2026-12-15T04:36:16Z'
+  init_from:
+    dir: models/kitti/vae
+    sha256: 4f24b9fb4d4aa4f1dc2380aad4ff78445deaf1be4349ed9aa7de27eb876be84e
+    steps: 800
+    wall_time_s: 1304.0
+    data:
+      root: data/synth_kitti_train
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      - '05'
+      val_root: data/synth_kitti_val
+      val_sequences:
+      - '00'
+      - '01'
+      - '02'
+      crop:
+      - 128
+      - 128
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 4f24b9fb4d4aa4f1dc2380aad4ff78445deaf1be4349ed9aa7de27eb876be84e
+  sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
