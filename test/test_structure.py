@@ -183,3 +183,20 @@ def test_train_export_reload_generate_and_complete(dataset_root, tmp_path):
     known = mask[0, 0] > 0
     assert torch.equal(done[0][known], x_ref[0, 0][known] > 0)  # hits stay occupied, carved cells stay free
     assert (~done[0][known & (x_ref[0, 0] < 0)]).all()
+
+
+def test_structure_eval_scores_hit_cells_and_models(tiny_models):
+    from olsd_ros.grid import carving
+    from olsd_ros.structure.evaluate import coarse_iou, held_out_frames
+
+    frames = held_out_frames(tiny_models.parent / "data", ["01"], KITTI)
+    assert len(frames) == 2
+    truth, state, _ = frames[0]
+    hits = torch.from_numpy(state == carving.OCCUPIED)
+    expected = sum(int((torch.from_numpy(s == carving.OCCUPIED) & t).sum()) for t, s, _ in frames) / sum(
+        int((torch.from_numpy(s == carving.OCCUPIED) | t).sum()) for t, s, _ in frames)
+    assert hits.any() and coarse_iou(None, frames, "", 0)[0] == pytest.approx(expected)
+    model = StructureModel.from_pretrained(tiny_models / "structure")
+    a, b = coarse_iou(model, frames, "learned", 2), coarse_iou(model, frames, "learned", 2)
+    assert a[0] == b[0] and 0.0 < a[0] <= 1.0  # seeded
+    assert coarse_iou(model, frames, "both", 2)[0] != coarse_iou(model, frames, "blend", 2)[0]

@@ -12,7 +12,8 @@ import sys
 
 from olsd_ros.errors import OlsdError
 
-SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "completion", "eval", "replay", "bench")
+SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "structure", "completion", "eval", "replay",
+               "bench")
 
 
 def build_parser() -> argparse.ArgumentParser:
