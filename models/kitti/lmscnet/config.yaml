@@ -37,9 +37,9 @@ model:
   - 0.10451
   - 0.16119
 provenance:
-  steps: 1600
+  steps: 1500
   seed: 0
-  wall_time_s: 1149.0
+  wall_time_s: 1807.4
   world_size: 1
   device: cpu
   data:
@@ -57,9 +57,9 @@ provenance:
     - 128
     - 128
   train:
-    steps: 1600
+    steps: 1500
     batch_size: 2
-    lr: 0.002
+    lr: 0.001
     weight_decay: 0.01
     betas:
     - 0.9
@@ -72,10 +72,30 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 5
-  git_revision: f184568eb3ed1668005701d6e7f6cfc22501be52
+  git_revision: 8981a2d3d4d9b88c4400bc4c688b4ff779c1b345
   torch: 2.13.0+cpu
-  date: '2026-12-14T04:02:59Z'
+  date: '2026-12-15T05:49:21Z'
+  init_from:
+    dir: models/kitti/lmscnet
+    sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+    steps: 1600
+    wall_time_s: 1149.0
+    data:
+      root: data/synth_kitti_train
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      val_sequences:
+      - '05'
+      augment: true
+      crop:
+      - 128
+      - 128
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+  sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
