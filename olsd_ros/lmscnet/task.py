@@ -22,7 +22,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.dataset import ScanCompletionDataset, target_grid
 from olsd_ros.lmscnet.model import predict_labels, ssc_loss
-from olsd_ros.spec import get_spec
+from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 from olsd_ros.train.config import ConfigError, TrainConfig, checked, sequence_names
 
@@ -39,31 +39,49 @@ def class_weights(dataset: ScanCompletionDataset, num_classes: int) -> torch.Ten
     return torch.tensor(1.0 / np.log(counts + np.e), dtype=torch.float32)
 
 
+def network_config(model: dict[str, Any], spec: SceneSpec, stage: str) -> LMSCNetConfig:
+    """The BEV network of a config's `model` (LMSCNetConfig keys but grid and num_classes, from `spec`)."""
+    derived = {"grid": list(spec.grid), "num_classes": spec.num_classes}
+    clash = sorted(k for k in derived if k in model)
+    if clash:
+        raise ConfigError(f"{stage} model: {clash} come from the {spec.name} spec; remove them")
+    return LMSCNetConfig.from_dict({**derived, **model})
+
+
+def pair_datasets(cfg: TrainConfig, spec: SceneSpec, config: LMSCNetConfig,
+                  stage: str) -> tuple[ScanCompletionDataset, ScanCompletionDataset]:
+    """(train, val) (scan occupancy, target) datasets of a config's `data` (DATA_KEYS; crop in multiples of the
+    network's downsampling), shared by the baseline and the segmentation front end."""
+    data = checked(dict(cfg.data), DATA_KEYS, f"{stage} data")
+    if "root" not in data:
+        raise ConfigError(f"{stage} data: missing 'root' (a folder holding sequences/NN/velodyne and voxels)")
+    crop = data.get("crop")
+    factor = 2 ** (len(config.channels) - 1)
+    if crop is not None and (len(crop) != 2 or any(int(c) % factor for c in crop)):
+        raise ConfigError(f"{stage} data: crop {crop} must be [cx, cy], multiples of {factor} voxels")
+    root = data["root"]
+    train = ScanCompletionDataset(root, sequence_names(data.get("train_sequences"), "train_sequences"), spec,
+                                  bool(data.get("augment", True)), cfg.seed,
+                                  None if crop is None else (int(crop[0]), int(crop[1])))
+    val = ScanCompletionDataset(data.get("val_root", root), sequence_names(data.get("val_sequences"),
+                                                                           "val_sequences"),
+                                spec, augment=False, seed=cfg.seed)
+    return train, val
+
+
+def collate_pairs(items: list[Batch]) -> Batch:
+    """-> occupancy bool [B, X, Y, Z], target uint8 [B, X, Y, Z]."""
+    occupancy, target = zip(*items, strict=True)
+    return torch.stack(occupancy), torch.stack(target)
+
+
 class LMSCNetTask:
     """Trainer task of stage `lmscnet` (see olsd_ros.train.trainer.Task)."""
 
     def __init__(self, cfg: TrainConfig) -> None:
         self.cfg, self.spec = cfg, get_spec(cfg.spec)
-        derived = {"grid": list(self.spec.grid), "num_classes": self.spec.num_classes}
-        clash = sorted(k for k in derived if k in cfg.model)
-        if clash:
-            raise ConfigError(f"lmscnet model: {clash} come from the {self.spec.name} spec; remove them")
-        self.config = LMSCNetConfig.from_dict({**derived, **cfg.model})
-        self.data = checked(dict(cfg.data), DATA_KEYS, "lmscnet data")
-        if "root" not in self.data:
-            raise ConfigError("lmscnet data: missing 'root' (a folder holding sequences/NN/velodyne and voxels)")
-        crop = self.data.get("crop")
-        factor = 2 ** (len(self.config.channels) - 1)
-        if crop is not None and (len(crop) != 2 or any(int(c) % factor for c in crop)):
-            raise ConfigError(f"lmscnet data: crop {crop} must be [cx, cy], multiples of {factor} voxels")
-        root, seed = self.data["root"], cfg.seed
-        self.train_set = ScanCompletionDataset(root, sequence_names(self.data.get("train_sequences"),
-                                                                    "train_sequences"),
-                                               self.spec, bool(self.data.get("augment", True)), seed,
-                                               None if crop is None else (int(crop[0]), int(crop[1])))
-        self.val_set = ScanCompletionDataset(self.data.get("val_root", root),
-                                             sequence_names(self.data.get("val_sequences"), "val_sequences"),
-                                             self.spec, augment=False, seed=seed)
+        self.config = network_config(cfg.model, self.spec, "lmscnet")
+        self.train_set, self.val_set = pair_datasets(cfg, self.spec, self.config, "lmscnet")
         self.weights = class_weights(self.train_set, self.spec.num_classes)
 
     def build_model(self) -> nn.Module:
@@ -73,9 +91,7 @@ class LMSCNetTask:
         return self.train_set, self.val_set
 
     def collate(self, items: list[Batch]) -> Batch:
-        """-> occupancy bool [B, X, Y, Z], target uint8 [B, X, Y, Z]."""
-        occupancy, target = zip(*items, strict=True)
-        return torch.stack(occupancy), torch.stack(target)
+        return collate_pairs(items)
 
     def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
         occupancy, target = (t.to(device) for t in batch)

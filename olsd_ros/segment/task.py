@@ -19,33 +19,13 @@ import torch
 from torch import nn
 from torch.utils.data import Dataset
 
-from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.dataset import ScanCompletionDataset
-from olsd_ros.lmscnet.task import DATA_KEYS
+from olsd_ros.lmscnet.task import collate_pairs, network_config, pair_datasets
 from olsd_ros.segment.model import hit_labels, hit_loss, scored_hits
-from olsd_ros.spec import SceneSpec, get_spec
-from olsd_ros.train.config import ConfigError, TrainConfig, checked, sequence_names
+from olsd_ros.spec import get_spec
+from olsd_ros.train.config import TrainConfig
 
 Batch = tuple[torch.Tensor, torch.Tensor]
-
-
-def model_config(model: dict[str, Any], spec: SceneSpec) -> LMSCNetConfig:
-    """The network of config `model` (LMSCNetConfig keys but grid and num_classes, which come from `spec`)."""
-    derived = {"grid": list(spec.grid), "num_classes": spec.num_classes}
-    clash = sorted(k for k in derived if k in model)
-    if clash:
-        raise ConfigError(f"segment model: {clash} come from the {spec.name} spec; remove them")
-    return LMSCNetConfig.from_dict({**derived, **model})
-
-
-def crop_size(data: dict[str, Any], factor: int) -> tuple[int, int] | None:
-    """data.crop as (cx, cy) voxels, multiples of the U-Net's downsampling `factor`; None without a crop."""
-    crop = data.get("crop")
-    if crop is None:
-        return None
-    if len(crop) != 2 or any(int(c) % factor for c in crop):
-        raise ConfigError(f"segment data: crop {crop} must be [cx, cy], multiples of {factor} voxels")
-    return int(crop[0]), int(crop[1])
 
 
 def hit_class_weights(dataset: ScanCompletionDataset, num_classes: int) -> torch.Tensor:
@@ -72,18 +52,8 @@ class SegmentTask:
 
     def __init__(self, cfg: TrainConfig) -> None:
         self.cfg, self.spec = cfg, get_spec(cfg.spec)
-        self.config = model_config(cfg.model, self.spec)
-        self.data = checked(dict(cfg.data), DATA_KEYS, "segment data")
-        if "root" not in self.data:
-            raise ConfigError("segment data: missing 'root' (a folder holding sequences/NN/velodyne and voxels)")
-        crop = crop_size(self.data, 2 ** (len(self.config.channels) - 1))
-        root, seed = self.data["root"], cfg.seed
-        self.train_set = ScanCompletionDataset(root, sequence_names(self.data.get("train_sequences"),
-                                                                    "train_sequences"),
-                                               self.spec, bool(self.data.get("augment", True)), seed, crop)
-        self.val_set = ScanCompletionDataset(self.data.get("val_root", root),
-                                             sequence_names(self.data.get("val_sequences"), "val_sequences"),
-                                             self.spec, augment=False, seed=seed)
+        self.config = network_config(cfg.model, self.spec, "segment")
+        self.train_set, self.val_set = pair_datasets(cfg, self.spec, self.config, "segment")
         self.weights = hit_class_weights(self.train_set, self.spec.num_classes)
 
     def build_model(self) -> nn.Module:
@@ -93,9 +63,7 @@ class SegmentTask:
         return self.train_set, self.val_set
 
     def collate(self, items: list[Batch]) -> Batch:
-        """-> occupancy bool [B, X, Y, Z], target uint8 [B, X, Y, Z]."""
-        occupancy, target = zip(*items, strict=True)
-        return torch.stack(occupancy), torch.stack(target)
+        return collate_pairs(items)
 
     def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
         occupancy, target = (t.to(device) for t in batch)

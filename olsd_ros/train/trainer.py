@@ -21,7 +21,7 @@ from torch.utils.data import DataLoader, Dataset
 from tqdm import tqdm
 
 from olsd_ros.data.atomic import write_text
-from olsd_ros.train.checkpoint import CheckpointError, git_revision, load_model, read_config, save_model, save_tensors
+from olsd_ros.train.checkpoint import CheckpointError, git_revision, load_model, save_model, save_tensors
 from olsd_ros.train.config import TrainConfig, resolve_device
 from olsd_ros.train.distributed import DistInfo, all_reduce_mean, init_distributed, shutdown
 from olsd_ros.train.ema import EMA
@@ -146,7 +146,7 @@ class Trainer:
             raise CheckpointError(f"--init-from {stage_dir}: its weights do not fit the model of this config "
                                   f"({detail}); use a model trained with the same sizes") from None
         self.ema.shadow.load_state_dict(self.model.state_dict())
-        prov = read_config(stage_dir).get("provenance", {}) or {}
+        prov = config.get("provenance", {}) or {}
         self.init_from = {"dir": str(stage_dir), "sha256": config["weights"]["sha256"],
                           "steps": prov.get("steps"), "wall_time_s": prov.get("wall_time_s"),
                           "data": prov.get("data"), "init_from": prov.get("init_from")}
