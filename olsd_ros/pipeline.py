@@ -273,13 +273,13 @@ class CompletionPipeline:
                 observed = vz.semantic_grid(pts, labels, self.spec)
         with timer("carve"):
             tristate, learned = opts.mask_mode == "tristate", mode in ("learned", "both")
-            fine = carving.fine_tri_state(pts, self.spec, max_range) if tristate else None
             carved = coarse_state_of_scan(pts, self.spec, max_range) if tristate or learned else None
-            hits = np.where(vz.coarse_occupancy(observed > 0, self.spec), carving.OCCUPIED, carving.UNKNOWN)
-            state = carved if tristate else hits.astype(np.uint8)
-            features = scan_features(pts, self.spec, max_range, carved) if learned else None
-            if not tristate:  # hits only: nothing carved is applied
+            if tristate:
+                fine, state = carving.fine_tri_state(pts, self.spec, max_range), carved
+            else:  # hits only: nothing carved is applied
                 fine = np.where(observed > 0, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8)
+                state = carving.coarse_tri_state(fine, self.spec)
+            features = scan_features(pts, self.spec, max_range, carved) if learned else None
         if not (observed > 0).any():
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
             grids, split = self._run(None, None, opts, timer)
