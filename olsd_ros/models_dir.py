@@ -17,9 +17,11 @@ COMPLETION_MASK_MODE = "tristate"
 grid/carving.py; the first benchmark: held-out IoU 0.40 vs 0.30 with hits only; docs/benchmark.md)."""
 
 CONDITIONING_MODES = ("auto", "learned", "blend", "both")
-"""How stage 1 uses the scan: `learned` (a scan-conditioned model takes the scan's coarse evidence as input),
-`blend` (the paper's training-free blending of the known cells), `both`; `auto`: learned where the structure
-model is scan-conditioned, else blend."""
+"""How the stages use the scan: `learned` (a scan-conditioned model takes the scan's evidence as input: coarse
+cells in stage 1, nodes in stage 2), `blend` (the paper's training-free blending of the known cells / latents),
+`both`; `auto`: each stage's measured default (AUTO_CONDITIONING) where its model is scan-conditioned, else blend.
+A stage whose model is not scan-conditioned blends in every mode but `learned` of stage 1, which is refused."""
+AUTO_CONDITIONING = {"structure": "learned", "latent": "both"}
 COMPLETION_CONDITIONING = "auto"
 COMPLETION_MIN_SEEN = 0.0
 """Share of a non-empty coarse cell's voxels the scan must have seen (hit or carved) for stage 2 to pin its latent

@@ -26,9 +26,11 @@ from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.observation import enforce_observation
 from olsd_ros.latent.blend import known_latents, seen_share
+from olsd_ros.latent.condition import cell_condition
 from olsd_ros.latent.graphs import latent_graphs
 from olsd_ros.latent.model import LatentModel
 from olsd_ros.models_dir import (
+    AUTO_CONDITIONING,
     COMPLETION_CONDITIONING,
     COMPLETION_MASK_MODE,
     COMPLETION_MIN_SEEN,
@@ -39,7 +41,7 @@ from olsd_ros.models_dir import (
 from olsd_ros.segment.model import STAGE as SEGMENT_STAGE
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec, get_spec
-from olsd_ros.structure.condition import coarse_state_of_scan, scan_features
+from olsd_ros.structure.condition import FEATURE_REACH, scan_features
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
@@ -166,12 +168,18 @@ class CompletionPipeline:
         if mode not in CONDITIONING_MODES:
             raise OlsdError(f"unknown conditioning {mode!r}; choose one of {CONDITIONING_MODES}")
         if mode == "auto":
-            return "learned" if self.structure.conditional else "blend"
+            return AUTO_CONDITIONING["structure"] if self.structure.conditional else "blend"
         if mode != "blend" and not self.structure.conditional:
             raise OlsdError(f"conditioning {mode!r} needs a scan-conditioned structure model, but this one was "
                             "trained without condition channels (model.condition empty): use conditioning 'blend' "
                             "or retrain stage 1 with olsd_ros/configs/structure_kitti_cond.yaml")
         return mode
+
+    def latent_conditioning(self, mode: str) -> str:
+        """The stage-2 conditioning `mode` resolves to: blend for a latent model without scan condition."""
+        if not self.latent.conditional:
+            return "blend"
+        return AUTO_CONDITIONING["latent"] if mode == "auto" else mode
 
     def _generator(self, seed: int) -> torch.Generator:
         return torch.Generator(device=self.device).manual_seed(seed)
@@ -183,11 +191,12 @@ class CompletionPipeline:
         return self.vae.to_grid(decoded, (b, *self.spec.grid))
 
     def _run(self, state: np.ndarray | None, known_grid: np.ndarray | None, opts: SamplingOptions,
-             timer: _Timer, features: np.ndarray | None = None,
-             fine: np.ndarray | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+             timer: _Timer, features: np.ndarray | None = None, fine: np.ndarray | None = None,
+             cells: np.ndarray | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """(grids uint8 [S, X, Y, Z], split grids bool [S, 32, 32, 16]) given a coarse tri-state (None: nothing
         known), a known semantic grid for the latent blending (None: no semantics known) and the scan features
-        float32 [K, 32, 32, 16] of a learned conditioning; fine: the scan's fine tri-state (for opts.min_seen)."""
+        float32 [K, 32, 32, 16] of a learned conditioning; fine: the scan's fine tri-state (for opts.min_seen);
+        cells: the stage-2 scan condition float32 [K2, 32, 32, 16] (None: none)."""
         gen = self._generator(opts.seed)
         mode = self.conditioning(opts.conditioning)
         with timer("structure"):
@@ -204,24 +213,29 @@ class CompletionPipeline:
                 if state is not None:  # a cell holding a hit is occupied, whatever the model says
                     split = split | torch.from_numpy(state == carving.OCCUPIED).to(split.device)
         tri = state if state is not None and opts.mask_mode == "tristate" else None
-        return self._semantics(split, known_grid, tri, opts, timer, gen, fine), split
+        return self._semantics(split, known_grid, tri, opts, timer, gen, fine, cells), split
 
     def _semantics(self, split: torch.Tensor, known_grid: np.ndarray | None, coarse_state: np.ndarray | None,
                    opts: SamplingOptions, timer: _Timer, gen: torch.Generator,
-                   fine: np.ndarray | None = None) -> torch.Tensor:
-        """Stage 2 and decoding on split grids bool [S, 32, 32, 16] -> uint8 grids [S, X, Y, Z]."""
+                   fine: np.ndarray | None = None, cells: np.ndarray | None = None) -> torch.Tensor:
+        """Stage 2 and decoding on split grids bool [S, 32, 32, 16] -> uint8 grids [S, X, Y, Z]; stage 2 takes
+        the scan condition `cells` and / or blends known_grid's latents as `opts.conditioning` says."""
         s = split.shape[0]
+        mode = self.latent_conditioning(opts.conditioning)
+        cond = None
+        if cells is not None and mode in ("learned", "both"):
+            cond = torch.from_numpy(cells)[None].expand(s, -1, -1, -1, -1)
         with timer("graph"):
             graphs = latent_graphs(split.to(self.device), self.vae.cfg.full_depth, self.vae.cfg.cross_depth)
         with timer("latent"):
-            if known_grid is None:
-                z = self.latent.generate(graphs, opts.latent_steps, gen)
+            if known_grid is None or mode == "learned":
+                z = self.latent.generate(graphs, opts.latent_steps, gen, cells=cond)
             else:
                 grid = torch.from_numpy(known_grid).to(self.device)[None].expand(s, -1, -1, -1).contiguous()
                 state = None if coarse_state is None else torch.from_numpy(coarse_state)[None].expand(s, -1, -1, -1)
                 seen = None if fine is None else seen_share(torch.from_numpy(fine)[None], self.spec.coarse_factor)
                 x_ref, mask = known_latents(self.vae, grid, graphs, state, seen, opts.min_seen)
-                z = self.latent.complete(graphs, x_ref, mask, opts.latent_steps, opts.repaint, gen)
+                z = self.latent.complete(graphs, x_ref, mask, opts.latent_steps, opts.repaint, gen, cells=cond)
         with timer("decode"), torch.no_grad():
             return self._decode(graphs, z)
 
@@ -248,8 +262,10 @@ class CompletionPipeline:
         Stage 1 is conditioned on the scan's coarse evidence and / or blended with its coarse cells
         (`conditioning`: auto, learned, blend, both; `guidance` != 1: classifier-free guidance of a learned
         conditioning). With labels, the labeled voxels are encoded by the VAE and anchor the latents at
-        observed nodes; without, the segmentation front end (`segment/`, if the model dir has one and `segment`)
-        labels the hit voxels first and those labels take the same path. keep_observed (the default; off only
+        observed nodes (stage 2 blending); without, the segmentation front end (`segment/`, if the model dir has
+        one and `segment`) labels the hit voxels first and those labels take the same path. A scan-conditioned
+        stage 2 also takes each node's scan evidence and hit class shares (`conditioning` learned / both; auto:
+        both). keep_observed (the default; off only
         for ablations) applies the observation to the decoded grids: every hit voxel occupied (with its label
         where known, else a class the prediction gives nearby), every voxel carved by the scan's rays
         (mask_mode tristate) empty. min_seen: a non-empty cell's latent is pinned to its encoded hits only when
@@ -267,19 +283,25 @@ class CompletionPipeline:
         timer = _Timer(self.device)
         with timer("voxelize"):
             pts, labels = self._points(points, labels, max_range, notes)
+            hits = vz.occupancy(pts, self.spec)
             if labels is None:
-                observed = vz.occupancy(pts, self.spec).astype(np.uint8) * IGNORE
+                observed = hits.astype(np.uint8) * IGNORE
             else:
                 observed = vz.semantic_grid(pts, labels, self.spec)
         with timer("carve"):
-            tristate, learned = opts.mask_mode == "tristate", mode in ("learned", "both")
-            carved = coarse_state_of_scan(pts, self.spec, max_range) if tristate or learned else None
+            learned = mode in ("learned", "both")
+            latent_cond = self.latent_conditioning(conditioning) in ("learned", "both")
+            tristate, featured = opts.mask_mode == "tristate", learned or latent_cond
+            carved = fine = None
+            if tristate or featured:  # one range image: the applied carving and the features' (FEATURE_REACH)
+                fine, fine_features = carving.fine_tri_states(pts, self.spec, max_range, (1, FEATURE_REACH), hits)
+                carved = carving.coarse_tri_state(fine_features, self.spec)
             if tristate:
-                fine, state = carving.fine_tri_state(pts, self.spec, max_range), carved
+                state = carved
             else:  # hits only: nothing carved is applied
                 fine = np.where(observed > 0, carving.OCCUPIED, carving.UNKNOWN).astype(np.uint8)
                 state = carving.coarse_tri_state(fine, self.spec)
-            features = scan_features(pts, self.spec, max_range, carved) if learned else None
+            features = scan_features(pts, self.spec, max_range, carved) if featured else None
         if not (observed > 0).any():
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
             grids, split = self._run(None, None, opts, timer)
@@ -289,11 +311,13 @@ class CompletionPipeline:
                 observed = self.segmenter.label_hits(observed > 0)
             notes.append("hit voxels labeled by the segmentation front end (the scan has no labels)")
         known = observed if ((observed > 0) & (observed != IGNORE)).any() else None
+        with timer("carve"):
+            cells = cell_condition(features, known, self.spec) if latent_cond else None
         if structure is None:
-            grids, split = self._run(state, known, opts, timer, features, fine)
+            grids, split = self._run(state, known, opts, timer, features if learned else None, fine, cells)
         else:
             split = torch.from_numpy(self._checked_structure(structure))[None].expand(num_samples, -1, -1, -1)
-            grids = self._semantics(split, known, None, opts, timer, self._generator(seed), fine)
+            grids = self._semantics(split, known, None, opts, timer, self._generator(seed), fine, cells)
         if keep_observed:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)

@@ -122,3 +122,33 @@ def test_coarse_carving_of_a_scan_matches_the_fine_carving(kitti_seq):
     single = carving.coarse_tri_state_of_scan(np.array([[10.1, 0.1, 0.1]]), KITTI)
     assert single[6, 16, 5] == carving.OCCUPIED and (single[:6, 16, 5] == carving.FREE).all()
     assert (single == carving.FREE).sum() == 6
+
+
+def test_block_reductions_match_a_dense_reshape():
+    from olsd_ros.grid.voxelize import block_any, block_count, block_max
+
+    rng = np.random.default_rng(4)
+    for factor in ((8, 8, 2), (2, 2, 1), (4, 2, 8)):
+        grid = rng.integers(0, 3, size=(32, 16, 16)).astype(np.uint8)
+        blocks = grid.reshape(32 // factor[0], factor[0], 16 // factor[1], factor[1], 16 // factor[2], factor[2])
+        np.testing.assert_array_equal(block_max(grid, factor), blocks.max(axis=(1, 3, 5)))
+        np.testing.assert_array_equal(block_any(grid == 2, factor), (blocks == 2).any(axis=(1, 3, 5)))
+        np.testing.assert_array_equal(block_count(grid == 1, factor), (blocks == 1).sum(axis=(1, 3, 5)))
+
+
+def test_fine_tri_states_of_one_range_image_equal_separate_carvings():
+    spec = KITTI
+    rng = np.random.default_rng(5)
+    pts = rng.uniform([1, -20, -1.8], [45, 20, 2], size=(3000, 3))
+    both = carving.fine_tri_states(pts, spec, 80.0, (1, 0))
+    for reach, state in zip((1, 0), both, strict=True):
+        np.testing.assert_array_equal(state, carving.fine_tri_state(pts, spec, 80.0, reach))
+    assert (both[0] == carving.FREE).sum() < (both[1] == carving.FREE).sum()  # reach 1 carves less
+    np.testing.assert_array_equal(carving.coarse_tri_state(both[1], spec),
+                                  np.where(_block_any_of(both[1], carving.OCCUPIED), carving.OCCUPIED,
+                                           np.where(_block_any_of(both[1], carving.FREE), carving.FREE,
+                                                    carving.UNKNOWN)))
+
+
+def _block_any_of(state: np.ndarray, value: int) -> np.ndarray:
+    return (state == value).reshape(32, 8, 32, 8, 16, 2).any(axis=(1, 3, 5))

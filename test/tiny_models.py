@@ -27,8 +27,8 @@ def _train(stage: str, tmp: Path, data: dict, steps: int | None = None, config: 
 
 def tiny_model_dir(tmp: Path) -> Path:
     """tmp/models/{vae,structure,latent}: tiny models trained a few steps on toy sequences 00 and 01, the
-    structure model scan-conditioned, with a segmentation front end; tmp/models_blend: an unconditional structure
-    model and no front end (a model dir from before scan conditioning)."""
+    structure and latent models scan-conditioned, with a segmentation front end; tmp/models_blend: unconditional
+    structure and latent models and no front end (a model dir from before scan conditioning)."""
     data = write_toy_sequences(tmp / "data", {"00": 4, "01": 2}, scans=True)
     split = {"root": str(data), "train_sequences": ["00"], "val_sequences": ["01"]}
     vae = _train("vae", tmp, split, steps=10)
@@ -36,7 +36,11 @@ def tiny_model_dir(tmp: Path) -> Path:
     conditional = _train("structure", tmp / "cond", split, config="structure_tiny_cond")
     latent = _train("latent", tmp, {**split, "vae": str(vae), "cache": str(tmp / "cache")})
     segment = _train("segment", tmp, split)
-    for name, src in (("vae", vae), ("structure", conditional), ("latent", latent), ("segment", segment)):
+    latent_cond = _train("latent", tmp / "cond", {**split, "vae": str(vae), "cache": str(tmp / "cache"),
+                                                  "segment": str(segment), "condition": str(tmp / "cond_cells"),
+                                                  "val_condition": str(tmp / "cond_cells")},
+                         config="latent_tiny_cond")
+    for name, src in (("vae", vae), ("structure", conditional), ("latent", latent_cond), ("segment", segment)):
         shutil.copytree(src, tmp / "models" / name)
     for name, src in (("vae", vae), ("structure", structure), ("latent", latent)):
         shutil.copytree(src, tmp / "models_blend" / name)

@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from olsd_ros.grid.voxelize import block_any, check_points, linear_index, occupancy
+from olsd_ros.grid.voxelize import block_any, block_max, check_points, linear_index, occupancy
 from olsd_ros.spec import SceneSpec, get_spec
 
 UNKNOWN, FREE, OCCUPIED = 0, 1, 2
@@ -79,10 +79,9 @@ def tri_state(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
 
 
 def coarse_tri_state(fine_state: np.ndarray, spec: SceneSpec) -> np.ndarray:
-    """uint8 [32, 32, 16]: OCCUPIED if any voxel of the cell is hit, else FREE if a ray crossed it."""
-    occ = block_any(fine_state == OCCUPIED, spec.coarse_factor)
-    free = block_any(fine_state == FREE, spec.coarse_factor)
-    return np.where(occ, OCCUPIED, np.where(free, FREE, UNKNOWN)).astype(np.uint8)
+    """uint8 [32, 32, 16]: OCCUPIED if any voxel of the cell is hit, else FREE if a ray crossed it (the block
+    maximum, since UNKNOWN < FREE < OCCUPIED)."""
+    return block_max(np.asarray(fine_state, dtype=np.uint8), spec.coarse_factor)
 
 
 def coarse_tri_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
@@ -131,27 +130,34 @@ def _polar_bins(xyz: np.ndarray, az_res: float, el_res: float) -> tuple[np.ndarr
     return ie * n_az + ia, n_az * n_el
 
 
+def _range_image(points: np.ndarray, max_range: float, az_res: float, el_res: float) -> np.ndarray:
+    """float32 [elevation bins, azimuth bins]: the nearest return (m) of each bin, inf where none."""
+    xyz = check_points(points)
+    xyz = xyz[np.isfinite(xyz).all(axis=1)]
+    rng = np.linalg.norm(xyz, axis=1)
+    ok = (rng > 1e-3) & (rng <= max_range)
+    hit_bins, n = _polar_bins(xyz[ok], az_res, el_res)
+    nearest = np.full(n, np.inf, dtype=np.float32)
+    np.minimum.at(nearest, hit_bins, rng[ok].astype(np.float32))
+    return nearest.reshape(-1, int(np.ceil(360.0 / az_res)))
+
+
+def _carved(image: np.ndarray, spec: SceneSpec, reach: int, az_res: float, el_res: float) -> np.ndarray:
+    """bool [X, Y, Z] free voxels of a range image (see `projective_free_space`)."""
+    bins, ranges, _ = _voxel_polar(spec, float(az_res), float(el_res))
+    limit = _neighbour_min(image, reach).ravel()
+    limit[~np.isfinite(image.ravel())] = -np.inf  # no return in the bin itself: nothing carved
+    margin = np.float32(spec.voxel_size * np.sqrt(3.0) / 2.0)
+    return (ranges < limit[bins] - margin).reshape(spec.grid)
+
+
 def projective_free_space(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
                           az_res: float = AZIMUTH_RES_DEG, el_res: float = ELEVATION_RES_DEG,
                           reach: int = 1) -> np.ndarray:
     """bool [X, Y, Z]: voxels whose centre lies more than half a voxel diagonal in front of the nearest return
     of its (az_res x el_res degree) range-image bin and of the bins within `reach` of it; bins without a return
     carve nothing. Hit voxels may be free here (thin structures seen past): callers give hits precedence."""
-    xyz = check_points(points)
-    xyz = xyz[np.isfinite(xyz).all(axis=1)]
-    rng = np.linalg.norm(xyz, axis=1)
-    ok = (rng > 1e-3) & (rng <= max_range)
-    bins, ranges, n = _voxel_polar(spec, float(az_res), float(el_res))
-    nearest = np.full(n, np.inf, dtype=np.float32)
-    hit_bins, _ = _polar_bins(xyz[ok], az_res, el_res)
-    order = np.lexsort((rng[ok], hit_bins))
-    b = hit_bins[order]
-    first = np.r_[True, b[1:] != b[:-1]]
-    nearest[b[first]] = rng[ok][order][first]
-    limit = _neighbour_min(nearest.reshape(-1, int(np.ceil(360.0 / az_res))), reach).ravel()
-    limit[~np.isfinite(nearest)] = -np.inf  # no return in the bin itself: nothing carved
-    margin = np.float32(spec.voxel_size * np.sqrt(3.0) / 2.0)
-    return (ranges < limit[bins] - margin).reshape(spec.grid)
+    return _carved(_range_image(points, max_range, az_res, el_res), spec, reach, az_res, el_res)
 
 
 def _neighbour_min(image: np.ndarray, reach: int) -> np.ndarray:
@@ -170,11 +176,22 @@ def _neighbour_min(image: np.ndarray, reach: int) -> np.ndarray:
     return out
 
 
+def fine_tri_states(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, reaches: tuple[int, ...] = (1,),
+                    occupied: np.ndarray | None = None) -> list[np.ndarray]:
+    """`fine_tri_state` for each neighbour reach of `reaches`, from one range image and one voxelization;
+    occupied: the scan's hit voxels bool [X, Y, Z] if already voxelized."""
+    occ = occupancy(points, spec) if occupied is None else occupied
+    image = _range_image(points, max_range, AZIMUTH_RES_DEG, ELEVATION_RES_DEG)
+    states = []
+    for reach in reaches:
+        state = _carved(image, spec, reach, AZIMUTH_RES_DEG, ELEVATION_RES_DEG).astype(np.uint8)  # FREE = 1
+        state[occ] = OCCUPIED
+        states.append(state)
+    return states
+
+
 def fine_tri_state(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, reach: int = 1) -> np.ndarray:
     """uint8 [X, Y, Z] {UNKNOWN, FREE, OCCUPIED}: hits, then projective free space (online, ~20x faster than
     `tri_state`; with reach 1, 0.2% of the carved voxels are occupied in synthetic ground truth, 2.8% with
     reach 0, 5.9% for `tri_state`'s ray traversal, which carves the ground between rings at grazing angles)."""
-    occ = occupancy(points, spec)
-    state = np.where(projective_free_space(points, spec, max_range, reach=reach), FREE, UNKNOWN)
-    state[occ] = OCCUPIED
-    return state.astype(np.uint8)
+    return fine_tri_states(points, spec, max_range, (reach,))[0]

@@ -6,6 +6,9 @@ higher in z than a plain voxelization (layer 0 empty, top layer dropped); "1.1" 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
+
 import numpy as np
 
 from olsd_ros.errors import DataFormatError
@@ -101,11 +104,29 @@ def semantic_grid(points: np.ndarray, learning_labels: np.ndarray, spec: SceneSp
     return grid.reshape(spec.grid)
 
 
-def block_any(grid: np.ndarray, factor: tuple[int, int, int]) -> np.ndarray:
-    """bool [X/fx, Y/fy, Z/fz]: True where any voxel of the block is True."""
+def _block_reduce(grid: np.ndarray, factor: tuple[int, int, int], reduce: Callable[..., np.ndarray]) -> np.ndarray:
+    """reduce(..., axis=k) over the blocks of `factor` voxels, x first (the outermost axis: each pass reads
+    contiguous rows, ~50x faster than one reduction over the axes (1, 3, 5) of a 6-d reshape)."""
     x, y, z = grid.shape
     fx, fy, fz = factor
-    return grid.reshape(x // fx, fx, y // fy, fy, z // fz, fz).any(axis=(1, 3, 5))
+    g = reduce(grid.reshape(x // fx, fx, y * z), axis=1).reshape(x // fx, y // fy, fy, z)
+    g = reduce(g, axis=2).reshape(x // fx, y // fy, z // fz, fz)
+    return reduce(g, axis=3)
+
+
+def block_any(grid: np.ndarray, factor: tuple[int, int, int]) -> np.ndarray:
+    """bool [X/fx, Y/fy, Z/fz]: True where any voxel of the block is True."""
+    return _block_reduce(np.asarray(grid, dtype=bool), factor, np.max)
+
+
+def block_max(grid: np.ndarray, factor: tuple[int, int, int]) -> np.ndarray:
+    """[X/fx, Y/fy, Z/fz]: the largest value of each block of `factor` voxels."""
+    return _block_reduce(grid, factor, np.max)
+
+
+def block_count(grid: np.ndarray, factor: tuple[int, int, int]) -> np.ndarray:
+    """int32 [X/fx, Y/fy, Z/fz]: the True voxels of each block of bool grid [X, Y, Z]."""
+    return _block_reduce(np.asarray(grid, dtype=bool), factor, partial(np.sum, dtype=np.int32))
 
 
 def coarse_occupancy(occ: np.ndarray, spec: SceneSpec) -> np.ndarray:

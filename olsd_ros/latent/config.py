@@ -16,7 +16,8 @@ from olsd_ros.train.config import ConfigError, checked
 @dataclass(frozen=True)
 class LatentConfig:
     """`channels[i]` at graph depth 5 - i (at most 5 - full_depth + 1 levels); schedule of `num_train_timesteps`;
-    `spacing` / `clip` (clamp of the predicted x0, in scaled units; None = off) are sampling defaults."""
+    `spacing` / `clip` (clamp of the predicted x0, in scaled units; None = off) are sampling defaults;
+    `cond_channels` > 0: scan-conditioned (olsd_ros.latent.condition), trained with `cond_dropout`."""
 
     latent_dim: int = 16
     channels: tuple[int, ...] = (64, 128)
@@ -32,6 +33,8 @@ class LatentConfig:
     prediction_type: str = "epsilon"
     spacing: str = "trailing"
     clip: float | None = None
+    cond_channels: int = 0
+    cond_dropout: float = 0.1
 
     def __post_init__(self) -> None:
         if self.beta_schedule not in BETA_SCHEDULES:
@@ -41,6 +44,9 @@ class LatentConfig:
         if not 1 <= len(self.channels) <= LATENT_DEPTH - self.full_depth + 1:
             raise ConfigError(f"latent model: {len(self.channels)} levels do not fit graph depths "
                               f"{self.full_depth}..{LATENT_DEPTH}")
+        if self.cond_channels < 0 or not 0.0 <= self.cond_dropout < 1.0:
+            raise ConfigError(f"latent model: cond_channels {self.cond_channels} must be >= 0 and cond_dropout "
+                              f"{self.cond_dropout} in [0, 1)")
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LatentConfig:
@@ -57,7 +63,7 @@ class LatentConfig:
 
     def build_unet(self) -> LatentUNet:
         return LatentUNet(self.latent_dim, self.channels, self.blocks_per_level, self.groups, self.dropout,
-                          self.full_depth)
+                          self.full_depth, self.cond_channels)
 
     def build_schedule(self) -> NoiseSchedule:
         return NoiseSchedule(self.num_train_timesteps, self.beta_schedule, self.beta_start, self.beta_end)

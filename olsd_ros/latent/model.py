@@ -12,6 +12,7 @@ from pathlib import Path
 import torch
 
 from olsd_ros.diffusion import ModelFn, RePaint, masked_sample, sample
+from olsd_ros.latent.condition import node_condition
 from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
 from olsd_ros.latent.unet import LatentUNet
@@ -21,10 +22,11 @@ from olsd_ros.vae.graphs import OctreeGraphs
 STAGE = "latent"
 
 
-def as_model_fn(unet: torch.nn.Module, graphs: OctreeGraphs) -> ModelFn:
-    """Wrap a LatentUNet on fixed graphs as a sampler model `model_fn(x [N5, C], t: int)`."""
+def as_model_fn(unet: torch.nn.Module, graphs: OctreeGraphs, cond: torch.Tensor | None = None) -> ModelFn:
+    """Wrap a LatentUNet on fixed graphs (and node condition cond [N5, K] or None) as a sampler model
+    `model_fn(x [N5, C], t: int)`."""
     b = graphs.octree.batch_size
-    return lambda x, t: unet(x, torch.full((b,), t, device=x.device, dtype=torch.long), graphs)
+    return lambda x, t: unet(x, torch.full((b,), t, device=x.device, dtype=torch.long), graphs, cond)
 
 
 def split_model_config(model: dict) -> tuple[LatentConfig, LatentScale, str | None]:
@@ -70,22 +72,37 @@ class LatentModel:
     def _shape(self, graphs: OctreeGraphs) -> tuple[int, int]:
         return graphs.graphs[LATENT_DEPTH].num_nodes, self.config.latent_dim
 
+    @property
+    def conditional(self) -> bool:
+        """True when the model takes the scan's node condition (olsd_ros.latent.condition)."""
+        return self.config.cond_channels > 0
+
+    def _condition(self, graphs: OctreeGraphs, cells: torch.Tensor | None) -> torch.Tensor | None:
+        if cells is None:
+            return None
+        if not self.conditional:
+            raise ValueError("this latent model is not scan-conditioned (cond_channels 0); pass cells=None")
+        return node_condition(graphs, cells.to(self.device, torch.float32))
+
     @torch.inference_mode()
     def generate(self, graphs: OctreeGraphs, steps: int = 20, generator: torch.Generator | None = None,
-                 eta: float = 0.0, progress: bool = False) -> torch.Tensor:
-        """Latents float32 [N5, C] (VAE units) for the depth-5 graph of `graphs`, from `steps` DDIM steps."""
+                 eta: float = 0.0, progress: bool = False, cells: torch.Tensor | None = None) -> torch.Tensor:
+        """Latents float32 [N5, C] (VAE units) for the depth-5 graph of `graphs`, from `steps` DDIM steps;
+        cells: the scans' condition float [B, K, cx, cy, cz] of a conditional model (None: unconditional)."""
         c, graphs = self.config, self._graphs(graphs)
-        x = sample(as_model_fn(self.unet, graphs), self._shape(graphs), self.schedule, steps, c.prediction_type,
+        model_fn = as_model_fn(self.unet, graphs, self._condition(graphs, cells))
+        x = sample(model_fn, self._shape(graphs), self.schedule, steps, c.prediction_type,
                    "ddim", eta, c.spacing, c.clip, generator, self.device, progress=progress)
         return self.scale.unscaled(x)
 
     @torch.inference_mode()
     def complete(self, graphs: OctreeGraphs, x_ref: torch.Tensor, mask: torch.Tensor, steps: int = 20,
                  repaint: RePaint | None = None, generator: torch.Generator | None = None, eta: float = 0.0,
-                 progress: bool = False) -> torch.Tensor:
+                 progress: bool = False, cells: torch.Tensor | None = None) -> torch.Tensor:
         """Latents [N5, C] (VAE units) with the rows mask [N5, 1] == 1 anchored to x_ref [N5, C] (VAE units).
 
-        Postconditioned blending at every step (optionally RePaint); masked rows come out exactly x_ref.
+        Postconditioned blending at every step (optionally RePaint); masked rows come out exactly x_ref. cells:
+        as in `generate` (a learned condition on top of the blending).
         """
         c, graphs = self.config, self._graphs(graphs)
         shape = self._shape(graphs)
@@ -93,6 +110,7 @@ class LatentModel:
             raise ValueError(f"x_ref {tuple(x_ref.shape)} / mask {tuple(mask.shape)}: expected {shape} / "
                              f"({shape[0]}, 1) for this graph")
         x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
-        x = masked_sample(as_model_fn(self.unet, graphs), self.scale.scaled(x_ref), mask, self.schedule, steps,
+        model_fn = as_model_fn(self.unet, graphs, self._condition(graphs, cells))
+        x = masked_sample(model_fn, self.scale.scaled(x_ref), mask, self.schedule, steps,
                           c.prediction_type, "ddim", eta, c.spacing, c.clip, repaint, shape, generator, progress)
         return torch.where(mask > 0, x_ref, self.scale.unscaled(x))

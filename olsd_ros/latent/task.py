@@ -4,8 +4,11 @@ Data: the latent cache (`olsd_ros.latent.cache`); with `data.vae` (+ `root`) the
 first. Batches are B cached frames on one batched depth-5 graph, latents scaled to (z - mean) / std with the
 train cache's stats. Loss: MSE to the `prediction_type` target at a uniform random timestep per scene.
 Config `data`: cache, train_sequences, val_sequences, and optionally val_cache (default: cache), vae, root,
-val_root (default: root). Config `model`: LatentConfig keys (latent_dim comes from the cache), plus
-`eval: {timesteps, samples, steps}`.
+val_root (default: root). A scan-conditioned model (`model.cond_channels` > 0, set from the spec when `data.segment`
+is given) also needs `segment` (the segmentation front end labeling the scans' hits), `condition` and
+`val_condition` (the scan-condition caches, built from root / val_root if missing); its condition is dropped
+(zeros) for a share `model.cond_dropout` of the scenes. Config `model`: LatentConfig keys (latent_dim comes from
+the cache), plus `eval: {timesteps, samples, steps}`.
 """
 
 from __future__ import annotations
@@ -20,14 +23,17 @@ from torch.utils.data import Dataset
 
 from olsd_ros.diffusion import randn, sample
 from olsd_ros.latent.cache import build_latent_cache, read_index, vae_checksum
+from olsd_ros.latent.condition import num_channels
 from olsd_ros.latent.config import LatentConfig, LatentScale
-from olsd_ros.latent.dataset import LatentBatch, LatentCacheDataset, collate_latents
+from olsd_ros.latent.dataset import LatentBatch, LatentCacheDataset, build_condition_cache, collate_latents
 from olsd_ros.latent.graphs import LATENT_DEPTH
 from olsd_ros.latent.model import as_model_fn
+from olsd_ros.spec import get_spec
 from olsd_ros.train.config import ConfigError, TrainConfig, checked, resolve_device, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 1, "steps": 10}
-DATA_KEYS = ("cache", "val_cache", "vae", "root", "val_root", "train_sequences", "val_sequences")
+DATA_KEYS = ("cache", "val_cache", "vae", "root", "val_root", "train_sequences", "val_sequences", "segment",
+             "condition", "val_condition")
 
 
 class LatentTask:
@@ -48,9 +54,30 @@ class LatentTask:
         if model.setdefault("latent_dim", index["latent_dim"]) != index["latent_dim"]:
             raise ConfigError(f"latent model: latent_dim {model['latent_dim']} differs from the cache's "
                               f"{index['latent_dim']}")
+        self.conditions = self._build_conditions(data, model)
         self.config = LatentConfig.from_dict(model)
         self.scale = LatentScale.from_dict(index["stats"])
         self.schedule = self.config.build_schedule()
+
+    def _build_conditions(self, data: dict[str, Any], model: dict[str, Any]) -> tuple[str, str] | None:
+        """The (train, val) scan-condition caches of a conditional model (built if needed), else None."""
+        if "segment" not in data:
+            if model.get("cond_channels", 0):
+                raise ConfigError("latent data: a conditional model (cond_channels > 0) needs 'segment', "
+                                  "'condition' and 'val_condition'")
+            return None
+        missing = [k for k in ("root", "condition", "val_condition") if k not in data]
+        if missing:
+            raise ConfigError(f"latent data: 'segment' needs {missing} too (scans and the condition caches)")
+        spec = get_spec(self.cfg.spec)
+        if model.setdefault("cond_channels", num_channels(spec.num_classes)) != num_channels(spec.num_classes):
+            raise ConfigError(f"latent model: cond_channels {model['cond_channels']} differs from the "
+                              f"{num_channels(spec.num_classes)} scan-condition channels of {spec.name}")
+        device = resolve_device(self.cfg.device)
+        build_condition_cache(data["root"], self.train_sequences, data["condition"], spec, data["segment"], device)
+        build_condition_cache(data.get("val_root", data["root"]), self.val_sequences, data["val_condition"], spec,
+                              data["segment"], device)
+        return str(data["condition"]), str(data["val_condition"])
 
     def _build_caches(self, data: dict[str, Any]) -> str:
         """Encode the train (and val) frames with data.vae into the caches; returns the VAE checksum."""
@@ -69,8 +96,9 @@ class LatentTask:
         return self.config.build_unet()
 
     def datasets(self) -> tuple[Dataset, Dataset]:
-        return (LatentCacheDataset(self.cache, self.train_sequences, self.vae_sha256),
-                LatentCacheDataset(self.val_cache, self.val_sequences, self.vae_sha256))
+        train_cond, val_cond = self.conditions or (None, None)
+        return (LatentCacheDataset(self.cache, self.train_sequences, self.vae_sha256, train_cond),
+                LatentCacheDataset(self.val_cache, self.val_sequences, self.vae_sha256, val_cond))
 
     def collate(self, items: list[dict[str, torch.Tensor]]) -> LatentBatch:
         """Cached items -> one LatentBatch with scaled latents."""
@@ -89,7 +117,11 @@ class LatentTask:
         g = batch.graphs.graphs[LATENT_DEPTH]
         t = torch.randint(0, self.schedule.num_train_timesteps, (batch.graphs.octree.batch_size,), device=device)
         x_t, target = self._noised(batch.x0, g.batch, t, torch.randn_like(batch.x0))
-        loss = F.mse_loss(model(x_t, t, batch.graphs), target)
+        cond = batch.cond
+        if cond is not None:
+            keep = torch.rand(len(t), device=device) >= self.config.cond_dropout
+            cond = cond * keep[g.batch, None].to(cond.dtype)
+        loss = F.mse_loss(model(x_t, t, batch.graphs, cond), target)
         return loss, {"mse": loss.item()}
 
     def evaluate(self, model: nn.Module, batches: Iterator[LatentBatch], device: torch.device) -> dict[str, float]:
@@ -104,11 +136,11 @@ class LatentTask:
             for t in timesteps:
                 tt = torch.full((b,), t, device=device)
                 x_t, target = self._noised(batch.x0, rows, tt, randn(batch.x0.shape, g, device))
-                mse[t] += float(F.mse_loss(model(x_t, tt, batch.graphs), target))
+                mse[t] += float(F.mse_loss(model(x_t, tt, batch.graphs, batch.cond), target))
             data_std, n = data_std + float(batch.x0.std()), n + 1
             if m < int(self.eval_cfg["samples"]):
                 c = self.config
-                x = sample(as_model_fn(model, batch.graphs), tuple(batch.x0.shape), self.schedule,
+                x = sample(as_model_fn(model, batch.graphs, batch.cond), tuple(batch.x0.shape), self.schedule,
                            int(self.eval_cfg["steps"]), c.prediction_type, "ddim", 0.0, c.spacing, c.clip, g, device)
                 sample_std, m = sample_std + float(x.std()), m + 1
         out = {**{f"mse_t{t}": v / max(n, 1) for t, v in mse.items()}, "data_std": data_std / max(n, 1)}

@@ -36,7 +36,7 @@ def _column_extremes(occ: np.ndarray, spec: SceneSpec) -> tuple[np.ndarray, np.n
 
 def coarse_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0) -> np.ndarray:
     """uint8 [cx, cy, cz] coarse tri-state of the scan features (and of stage 1's blending)."""
-    return carving.coarse_tri_state(carving.fine_tri_state(points, spec, max_range, FEATURE_REACH), spec)
+    return carving.coarse_tri_state(carving.fine_tri_states(points, spec, max_range, (FEATURE_REACH,))[0], spec)
 
 
 def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
@@ -54,7 +54,10 @@ def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
     counts = np.bincount(vz.linear_index(cells, spec.coarse), minlength=cx * cy * cz).reshape(spec.coarse)
     occ = np.zeros(spec.grid, dtype=bool)
     occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
-    blocks = occ.reshape(cx, fx, cy, fy, cz, fz)
+    low_layers = max(fz // 2, 1)
+    fill = vz.block_count(occ, spec.coarse_factor) / (fx * fy * fz)
+    fill_low = vz.block_count(occ.reshape(-1, fz)[:, :low_layers].reshape(*spec.grid[:2], cz * low_layers),
+                              (fx, fy, low_layers)) / (fx * fy * low_layers)
     low, high = _column_extremes(occ, spec)
     height = (np.arange(cz) + 0.5) / cz
     out = np.stack([
@@ -62,8 +65,8 @@ def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
         state == carving.FREE,
         state == carving.UNKNOWN,
         np.log1p(counts) / np.log1p(256.0),
-        blocks.mean(axis=(1, 3, 5)),
-        blocks[..., : max(fz // 2, 1)].mean(axis=(1, 3, 5)),
+        fill,
+        fill_low,
         np.broadcast_to(low[..., None], spec.coarse),
         np.broadcast_to(high[..., None], spec.coarse),
         np.broadcast_to(height, spec.coarse),
