@@ -24,6 +24,7 @@ from olsd_ros.diffusion import RePaint
 from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.grid.clean import clean_points
 from olsd_ros.grid.observation import enforce_observation
 from olsd_ros.latent.blend import known_latents, seen_share
 from olsd_ros.latent.condition import cell_condition
@@ -136,25 +137,16 @@ class CompletionPipeline:
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
                 notes: list[str]) -> tuple[np.ndarray, np.ndarray | None]:
-        pts = vz.check_points(points, "points")
-        if len(pts) == 0:
-            raise DataFormatError("points: the scan has no points")
+        n = len(vz.check_points(points, "points"))
         if labels is not None:
             labels = np.asarray(labels)
-            if labels.shape != (len(pts),):
-                raise DataFormatError(f"labels: expected [{len(pts)}] (one learning id per point), got {labels.shape}")
-            if labels.size and int(labels.max()) >= self.spec.num_classes and not np.all(
-                    (labels < self.spec.num_classes) | (labels == IGNORE)):
+            if labels.shape != (n,):
+                raise DataFormatError(f"labels: expected [{n}] (one learning id per point), got {labels.shape}")
+            if labels.size and not np.all((labels < self.spec.num_classes) | (labels == IGNORE)):
                 raise DataFormatError(f"labels: learning ids must be < {self.spec.num_classes} or {IGNORE}")
-        finite = np.isfinite(pts).all(axis=1)
-        if not finite.any():
-            raise DataFormatError(f"points: all {len(pts)} points have NaN or infinite coordinates")
-        if not finite.all():
-            notes.append(f"dropped {int((~finite).sum())} non-finite points")
-        in_range = finite & (np.linalg.norm(np.where(finite[:, None], pts, 0.0), axis=1) <= max_range)
-        if not in_range.any():
-            raise DataFormatError(f"points: all {len(pts)} points lie beyond max_range {max_range} m")
-        return pts[in_range], (labels[in_range] if labels is not None else None)
+        clean = clean_points(points, max_range)
+        notes.extend(clean.notes())
+        return clean.xyz, (labels[clean.keep] if labels is not None else None)
 
     def _checked_structure(self, split_grid: np.ndarray) -> np.ndarray:
         split_grid = np.asarray(split_grid, dtype=bool)

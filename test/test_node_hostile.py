@@ -102,7 +102,7 @@ CASES = (
     Case("wrong point_step", lambda: mutated(point_step=12), "malformed", "point_step 12"),
     Case("unknown datatype", unknown_datatype, "malformed", "datatype 9"),
     Case("height x width mismatch", lambda: mutated(height=2), "malformed", "height 2"),
-    Case("NaN/inf-only points", non_finite, "non_finite", "all 200 points have a non-finite"),
+    Case("NaN/inf-only points", non_finite, "non_finite", "all 200 points have NaN or infinite"),
     Case("empty cloud", lambda: ros_cloud(pc2.pack_columns(pc2.kitti_columns(small_scan(0)))), "empty", "no points"),
     Case("empty frame_id", lambda: valid(""), "no_frame", "frame_id is empty"),
     Case("frame_id with a leading /", lambda: valid("/velodyne"), "bad_frame", "starts with '/'"),

@@ -29,6 +29,7 @@ from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.grid.clean import clean_points, usable
 from olsd_ros.models_dir import (
     COMPLETION_CONDITIONING,
     COMPLETION_MASK_MODE,
@@ -121,17 +122,13 @@ class ScanBaseline:
 
     def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction:
         t0 = time.perf_counter()
-        pts = vz.check_points(xyz)
-        keep = np.isfinite(pts).all(axis=1)
-        keep[keep] = np.linalg.norm(pts[keep], axis=1) <= self.max_range
-        if not keep.any():
-            raise DataFormatError(f"points: no finite point within max_range {self.max_range} m")
+        clean = clean_points(xyz, self.max_range)
         if labels is None:
-            grid = vz.occupancy(pts[keep], self.spec).astype(np.uint8) * np.uint8(IGNORE)
+            grid = vz.occupancy(clean.xyz, self.spec).astype(np.uint8) * np.uint8(IGNORE)
         else:
-            grid = vz.semantic_grid(pts[keep], labels[keep], self.spec)
+            grid = vz.semantic_grid(clean.xyz, labels[clean.keep], self.spec)
         ms = (time.perf_counter() - t0) * 1e3
-        return Prediction(grid, {"voxelize": ms, "total": ms}, [])
+        return Prediction(grid, {"voxelize": ms, "total": ms}, clean.notes())
 
 
 def check_method(method: str) -> None:
@@ -298,8 +295,7 @@ class Harness:
         pred, invalid = scored_grid(grid, self.s.semantic), truth.invalid
         confusion = SSCConfusion(self.spec.num_classes)
         confusion.add(pred, truth.target, invalid)
-        xyz = frame.xyz[np.isfinite(frame.xyz).all(axis=1)]
-        xyz = xyz[np.linalg.norm(xyz, axis=1) <= self.s.max_range]
+        xyz = frame.xyz[usable(frame.xyz, self.s.max_range)]
         seen = carving.fine_tri_state(xyz, self.spec, self.s.max_range) != carving.UNKNOWN
         split = {}
         for name, skip in (("observed", ~seen), ("unobserved", seen)):

@@ -13,6 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from olsd_ros.grid.clean import usable
 from olsd_ros.grid.voxelize import block_any, block_max, check_points, linear_index, occupancy
 from olsd_ros.spec import SceneSpec, get_spec
 
@@ -35,10 +36,8 @@ def free_space(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, ste
     """bool [X/fx, Y/fy, Z/fz]: cells of `factor` voxels (default: voxels) crossed by at least one ray before its
     hit (hit cells not excluded)."""
     xyz = check_points(points)
-    xyz = xyz[np.isfinite(xyz).all(axis=1)]
+    xyz = xyz[usable(xyz, max_range)]
     rng = np.linalg.norm(xyz, axis=1)
-    ok = (rng > 1e-3) & (rng <= max_range)
-    xyz, rng = xyz[ok], rng[ok]
     dirs = xyz / rng[:, None]
     step = spec.voxel_size * 0.5 if step is None else step
     shift = spec.voxel_size if voxel_version == "1.0" else 0.0
@@ -133,12 +132,10 @@ def _polar_bins(xyz: np.ndarray, az_res: float, el_res: float) -> tuple[np.ndarr
 def _range_image(points: np.ndarray, max_range: float, az_res: float, el_res: float) -> np.ndarray:
     """float32 [elevation bins, azimuth bins]: the nearest return (m) of each bin, inf where none."""
     xyz = check_points(points)
-    xyz = xyz[np.isfinite(xyz).all(axis=1)]
-    rng = np.linalg.norm(xyz, axis=1)
-    ok = (rng > 1e-3) & (rng <= max_range)
-    hit_bins, n = _polar_bins(xyz[ok], az_res, el_res)
+    xyz = xyz[usable(xyz, max_range)]
+    hit_bins, n = _polar_bins(xyz, az_res, el_res)
     nearest = np.full(n, np.inf, dtype=np.float32)
-    np.minimum.at(nearest, hit_bins, rng[ok].astype(np.float32))
+    np.minimum.at(nearest, hit_bins, np.linalg.norm(xyz, axis=1).astype(np.float32))
     return nearest.reshape(-1, int(np.ceil(360.0 / az_res)))
 
 

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from olsd_ros.errors import DataFormatError
 from olsd_ros.eval.harness import Prediction
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.grid.clean import clean_points
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.model import LMSCNet, predict_labels
 from olsd_ros.spec import get_spec
@@ -47,12 +47,7 @@ class LMSCNetPredictor:
 
     def occupancy(self, xyz: np.ndarray) -> np.ndarray:
         """bool [X, Y, Z]: the voxelized finite points within max_range."""
-        pts = vz.check_points(xyz)
-        keep = np.isfinite(pts).all(axis=1)
-        keep[keep] = np.linalg.norm(pts[keep], axis=1) <= self.max_range
-        if not keep.any():
-            raise DataFormatError(f"points: no finite point within max_range {self.max_range} m")
-        return vz.occupancy(pts[keep], self.spec)
+        return vz.occupancy(clean_points(xyz, self.max_range).xyz, self.spec)
 
     @torch.inference_mode()
     def predict(self, xyz: np.ndarray, labels: np.ndarray | None = None) -> Prediction:

@@ -7,18 +7,19 @@ here to learning ids; instance bits above 16 are ignored.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.errors import DataFormatError
+from olsd_ros.grid.clean import ScanError, clean_points
 from olsd_ros.spec import SceneSpec
 
-MALFORMED, NO_FRAME, BAD_FRAME, EMPTY, NON_FINITE, OUT_OF_RANGE, OUTSIDE_VOLUME, BAD_LABELS = (
-    "malformed", "no_frame", "bad_frame", "empty", "non_finite", "out_of_range", "outside_volume", "bad_labels")
-"""Rejection reasons (the keys counted in /diagnostics)."""
+MALFORMED, NO_FRAME, BAD_FRAME, OUTSIDE_VOLUME, BAD_LABELS = (
+    "malformed", "no_frame", "bad_frame", "outside_volume", "bad_labels")
+"""Rejection reasons (the keys counted in /diagnostics), with grid.clean's EMPTY, NON_FINITE and OUT_OF_RANGE."""
 SHOWN_FRAME_CHARS = 64
 """A hostile frame id is shown cut to this length in reasons and logs."""
 
@@ -62,22 +63,16 @@ def _decode(msg: Any, use_labels: bool) -> pc2.Points:
 
 
 def _filter(points: pc2.Points, spec: SceneSpec, max_range: float) -> pc2.Points:
-    if len(points) == 0:
-        raise Rejected(EMPTY, "the cloud has no points")
-    finite = pc2.drop_non_finite(points)
-    if len(finite) == 0:
-        raise Rejected(NON_FINITE, f"all {len(points)} points have a non-finite coordinate")
-    if max_range > 0:
-        keep = np.linalg.norm(finite.xyz, axis=1) <= max_range
-        if not keep.any():
-            raise Rejected(OUT_OF_RANGE, f"all {len(finite)} finite points are beyond max_range {max_range} m")
-        finite = replace(finite, xyz=finite.xyz[keep], intensity=None,
-                         label=None if finite.label is None else finite.label[keep])
-    inside = ((finite.xyz >= spec.lower) & (finite.xyz < spec.upper)).all(axis=1)
+    try:
+        clean = clean_points(points.xyz, max_range, source="the cloud")
+    except ScanError as exc:
+        raise Rejected(exc.reason, str(exc)) from None
+    kept = pc2.Points(clean.xyz.astype(np.float32), None, None if points.label is None else points.label[clean.keep])
+    inside = ((kept.xyz >= spec.lower) & (kept.xyz < spec.upper)).all(axis=1)
     if not inside.any():
-        raise Rejected(OUTSIDE_VOLUME, f"none of {len(finite)} points lies in the {spec.name} volume "
+        raise Rejected(OUTSIDE_VOLUME, f"none of {len(kept)} points lies in the {spec.name} volume "
                                        f"{spec.lower.tolist()}..{spec.upper.tolist()} m (sensor frame)")
-    return finite
+    return kept
 
 
 def _shown(frame: str) -> str:
