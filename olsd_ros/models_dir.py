@@ -21,7 +21,7 @@ CONDITIONING_MODES = ("auto", "learned", "blend", "both")
 cells in stage 1, nodes in stage 2), `blend` (the paper's training-free blending of the known cells / latents),
 `both`; `auto`: each stage's measured default (AUTO_CONDITIONING) where its model is scan-conditioned, else blend.
 A stage whose model is not scan-conditioned blends in every mode but `learned` of stage 1, which is refused."""
-AUTO_CONDITIONING = {"structure": "learned", "latent": "both"}
+AUTO_CONDITIONING = {"structure": "learned", "latent": "learned"}
 COMPLETION_CONDITIONING = "auto"
 COMPLETION_MIN_SEEN = 0.0
 """Share of a non-empty coarse cell's voxels the scan must have seen (hit or carved) for stage 2 to pin its latent

@@ -256,13 +256,13 @@ class CompletionPipeline:
         conditioning). With labels, the labeled voxels are encoded by the VAE and anchor the latents at
         observed nodes (stage 2 blending); without, the segmentation front end (`segment/`, if the model dir has
         one and `segment`) labels the hit voxels first and those labels take the same path. A scan-conditioned
-        stage 2 also takes each node's scan evidence and hit class shares (`conditioning` learned / both; auto:
-        both). keep_observed (the default; off only
-        for ablations) applies the observation to the decoded grids: every hit voxel occupied (with its label
-        where known, else a class the prediction gives nearby), every voxel carved by the scan's rays
-        (mask_mode tristate) empty. min_seen: a non-empty cell's latent is pinned to its encoded hits only when
-        the scan saw at least this share of its voxels (else stage 2 completes it). A scan with no point inside
-        the volume degrades to generation (and says so in `notes`).
+        stage 2 takes each node's scan evidence and hit class shares instead (`conditioning` learned, the auto
+        default: the sparse encoding of a cell's few hits is no anchor) or as well (both). keep_observed (the
+        default; off only for ablations) applies the observation to the decoded grids: every hit voxel occupied
+        (with its label where known, else a class the prediction gives nearby), every voxel carved by the scan's
+        rays (mask_mode tristate) empty. min_seen (blending): a non-empty cell's latent is pinned to its encoded
+        hits only when the scan saw at least this share of its voxels (else stage 2 completes it). A scan with no
+        point inside the volume degrades to generation (and says so in `notes`).
         structure: bool [32, 32, 16] a given coarse occupancy (e.g. the ground truth's, the paper's semantic
         completion protocol) replaces stage 1.
         """

@@ -89,7 +89,7 @@ def test_pipeline_stage2_takes_the_scan_condition(tiny_models):
 
     pipe = CompletionPipeline.from_pretrained(tiny_models, "cpu")
     assert pipe.latent.conditional and pipe.latent.config.cond_channels == num_channels(SPEC.num_classes)
-    assert pipe.latent_conditioning("auto") == "both" and pipe.latent_conditioning("blend") == "blend"
+    assert pipe.latent_conditioning("auto") == "learned" and pipe.latent_conditioning("blend") == "blend"
     rng = np.random.default_rng(0)
     points = toy_scan(toy_grid(rng), rng)
     seen = []
