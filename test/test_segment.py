@@ -17,7 +17,7 @@ from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import DataFormatError
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.lmscnet.config import LMSCNetConfig
-from olsd_ros.segment.model import Segmenter, hit_loss
+from olsd_ros.segment.model import Segmenter, hit_labels, hit_loss
 from olsd_ros.segment.task import SegmentTask
 from olsd_ros.spec import KITTI
 from olsd_ros.taxonomy import IGNORE
@@ -125,6 +125,9 @@ def test_label_hits_labels_exactly_the_hits_with_a_class():
     assert labels.shape == KITTI.grid and labels.dtype == np.uint8
     assert (labels[~occ] == 0).all() and (labels[occ] >= 1).all() and (labels[occ] < KITTI.num_classes).all()
     assert len(np.unique(labels[occ])) > 1  # per-voxel argmax, not a constant
+    t = torch.from_numpy(occ)[None]
+    with torch.no_grad():  # the hits-only classifier gives the dense network's labels
+        np.testing.assert_array_equal(labels, hit_labels(net(t), t)[0].numpy())
     assert segmenter.num_classes == KITTI.num_classes and segmenter.spec == "kitti"
     with pytest.raises(DataFormatError, match=r"expected the kitti grid \(256, 256, 32\)"):
         segmenter.label_hits(occ[:128])

@@ -102,11 +102,15 @@ class HeightHead3d(nn.Module):
         self.blocks = nn.Sequential(*(ResConv3d(features, d) for d in dilations))
         self.classifier = nn.Linear(features, num_classes)
 
-    def forward(self, bev: torch.Tensor) -> torch.Tensor:
+    def voxel_features(self, bev: torch.Tensor) -> torch.Tensor:
+        """[B, X, Y, Z, F]: the per-voxel features the classifier reads."""
         b, _, x, y = bev.shape
         h = self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
         h = self.blocks(h.contiguous(memory_format=torch.channels_last_3d))
-        return self.classifier(F.relu(h).movedim(1, -1)).movedim(-1, 1)
+        return F.relu(h).movedim(1, -1)
+
+    def forward(self, bev: torch.Tensor) -> torch.Tensor:
+        return self.classifier(self.voxel_features(bev)).movedim(-1, 1)
 
 
 class LMSCNet(nn.Module):
@@ -120,12 +124,20 @@ class LMSCNet(nn.Module):
         self.head = HeightHead3d(channels[0], height, head_channels, head_dilations, num_classes)
 
     def forward(self, occupancy: torch.Tensor) -> torch.Tensor:
+        return self.head(self.unet(self._bev(occupancy)))
+
+    def _bev(self, occupancy: torch.Tensor) -> torch.Tensor:
+        """[B, Z, X, Y] float BEV input of occupancy [B, X, Y, Z]; ValueError on a shape the U-Net cannot take."""
         if occupancy.dim() != 4 or occupancy.shape[3] != self.height or any(s % self.factor
                                                                               for s in occupancy.shape[1:3]):
             raise ValueError(f"LMSCNet needs occupancy [B, X, Y, {self.height}] with X, Y divisible by "
                              f"{self.factor}, got {tuple(occupancy.shape)}")
-        bev = occupancy.float().permute(0, 3, 1, 2)
-        return self.head(self.unet(bev))
+        return occupancy.float().permute(0, 3, 1, 2)
+
+    def voxel_logits(self, occupancy: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
+        """Class logits [M, C] of the voxels where bool voxels [B, X, Y, Z] is True only (the per-voxel classifier
+        applied to those rows: the same values as forward's there, without the dense [B, C, X, Y, Z])."""
+        return self.head.classifier(self.head.voxel_features(self.unet(self._bev(occupancy)))[voxels])
 
 
 def ssc_loss(logits: torch.Tensor, target: torch.Tensor, weights: torch.Tensor | None = None,

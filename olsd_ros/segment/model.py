@@ -85,4 +85,6 @@ class Segmenter:
             raise DataFormatError(f"occupancy: expected the {self.spec} grid {self.config.grid}, got "
                                   f"{occupancy.shape}")
         occ = torch.from_numpy(np.ascontiguousarray(occupancy, dtype=bool))[None].to(self.device)
-        return hit_labels(self.net(occ), occ)[0].cpu().numpy()
+        out = torch.zeros_like(occ, dtype=torch.uint8)
+        out[occ] = (self.net.voxel_logits(occ, occ)[:, 1:].argmax(-1) + 1).to(torch.uint8)  # = hit_labels's
+        return out[0].cpu().numpy()
