@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from olsd_ros.checkpoint import CheckpointError, describes_weights
+from olsd_ros.config import resolve_device
 from olsd_ros.diffusion import RePaint
 from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
@@ -46,8 +48,6 @@ from olsd_ros.structure.condition import FEATURE_REACH, scan_features
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.checkpoint import CheckpointError, describes_weights
-from olsd_ros.train.config import resolve_device
 from olsd_ros.vae.graphs import OctreeGraphs
 from olsd_ros.vae.model import GraphVAE
 from olsd_ros.vae.pretrained import load_vae

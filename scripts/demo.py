@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from olsd_ros.data import pointcloud2 as pc2
+from olsd_ros.data import rosbag_messages
 from olsd_ros.data.bags import CloudFrame, read_clouds, write_kitti_bag
 from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import OlsdError
@@ -234,14 +235,12 @@ def score(grid: np.ndarray, truth: Truth) -> SSCConfusion:
 def write_results_bag(out: Path, clouds: list[tuple[int, bytes]], markers: list[tuple[int, bytes]]) -> Path:
     """out/results (mcap): the node's completed_map and semantic_markers, at their header stamps."""
     from rosbags.rosbag2 import StoragePlugin, Writer
-    from rosbags.typesys import Stores, get_typestore
 
-    typestore = get_typestore(Stores.ROS2_JAZZY)
     path = out / "results"
     with Writer(path, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP) as writer:
         for (topic, msgtype), messages in zip(results.TOPICS, (clouds, markers), strict=True):
-            conn = writer.add_connection(topic, msgtype, typestore=typestore,
-                                         offered_qos_profiles=[results._latched_qos()])
+            conn = writer.add_connection(topic, msgtype, typestore=rosbag_messages.typestore(),
+                                         offered_qos_profiles=[rosbag_messages.qos(transient_local=True)])
             for stamp_ns, data in messages:
                 writer.write(conn, stamp_ns, data)
     return path

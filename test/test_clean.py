@@ -47,7 +47,8 @@ def test_usable_is_the_mask_clean_points_keeps():
 def test_every_path_drops_the_same_points(tiny_models):
     """The pipeline, the scan baseline of `olsd eval` and the node's input stage keep exactly the same points."""
     from olsd_ros.data import pointcloud2 as pc2
-    from olsd_ros.eval.harness import EvalSettings, ScanBaseline
+    from olsd_ros.eval.predictors import ScanBaseline
+    from olsd_ros.eval.settings import EvalSettings
     from olsd_ros.grid import voxelize as vz
     from olsd_ros.node.scan_input import prepare
     from olsd_ros.pipeline import CompletionPipeline

@@ -17,8 +17,9 @@ from olsd_ros.data.bags import read_clouds, write_kitti_bag
 from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
 from olsd_ros.eval.accumulate import accumulated_truth, windows
-from olsd_ros.eval.harness import EvalSettings, evaluate
+from olsd_ros.eval.harness import evaluate
 from olsd_ros.eval.results import MAP_TOPIC, MARKERS_TOPIC, load_prediction
+from olsd_ros.eval.settings import EvalSettings
 from olsd_ros.eval.sources import EvalFrame, SourceOptions
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.spec import get_spec

@@ -11,6 +11,7 @@ import yaml
 from safetensors.torch import load_file
 from toy_scenes import write_toy_sequences
 
+from olsd_ros.checkpoint import load_model, save_model
 from olsd_ros.cli.main import main
 from olsd_ros.cli.train import TASKS
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
@@ -34,7 +35,6 @@ from olsd_ros.latent.graphs import find_rows, node_keys
 from olsd_ros.octree import Octree, dual_graph, occupancy_pyramid
 from olsd_ros.spec import KITTI
 from olsd_ros.structure.dataset import split_signal
-from olsd_ros.train.checkpoint import load_model, save_model
 from olsd_ros.vae.pretrained import load_vae
 
 TINY_LATENT = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs" / "latent_tiny.yaml"

@@ -12,16 +12,17 @@ import yaml
 from toy_scenes import toy_grid
 
 from olsd_ros.cli.main import main
+from olsd_ros.config import ConfigError
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.data.sequence import write_sequence_meta
+from olsd_ros.eval.predictors import LMSCNetPredictor
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.lmscnet import LMSCNet, predict_labels, ssc_loss
 from olsd_ros.lmscnet.dataset import ScanCompletionDataset
-from olsd_ros.lmscnet.predictor import LMSCNetPredictor
 from olsd_ros.lmscnet.task import LMSCNetTask
 from olsd_ros.spec import KITTI
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.config import ConfigError, load_config
+from olsd_ros.train.config import load_config
 
 TINY = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs" / "lmscnet_tiny.yaml"
 INVALID_X = 4  # voxels with x < 4 are marked .invalid

@@ -14,9 +14,9 @@ import pytest
 import torch
 import yaml
 
+from olsd_ros.checkpoint import CheckpointError, sha256_of
 from olsd_ros.errors import OlsdError
 from olsd_ros.pipeline import CompletionPipeline
-from olsd_ros.train.checkpoint import CheckpointError, sha256_of
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "models" / "kitti"

@@ -22,6 +22,7 @@ from ros_helpers import PROFILE, ros_test_context
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import OlsdError
+from olsd_ros.grid.cloud import grid_cloud
 from olsd_ros.grid.voxelize import occupancy, semantic_grid
 from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 from olsd_ros.node import messages, params
@@ -104,7 +105,7 @@ def small_grid() -> tuple[np.ndarray, np.ndarray]:
 
 def test_grid_cloud_layout_centres_labels_and_colours():
     grid, index = small_grid()
-    msg = ros_cloud(messages.grid_cloud(grid, KITTI), "velodyne", 7)
+    msg = ros_cloud(grid_cloud(grid, KITTI), "velodyne", 7)
     assert msg.header.frame_id == "velodyne" and msg.header.stamp.sec == 7
     layout = [(f.name, f.offset, f.datatype, f.count) for f in msg.fields]
     assert layout == [("x", 0, pc2.FLOAT32, 1), ("y", 4, pc2.FLOAT32, 1), ("z", 8, pc2.FLOAT32, 1),
@@ -125,7 +126,7 @@ def test_semantic_markers_one_cube_list_per_class_after_deleteall():
     from visualization_msgs.msg import Marker
 
     grid, index = small_grid()
-    header = ros_cloud(messages.grid_cloud(grid, KITTI)).header
+    header = ros_cloud(grid_cloud(grid, KITTI)).header
     markers = messages.semantic_markers(grid, KITTI, header).markers
     assert markers[0].action == Marker.DELETEALL
     assert [(m.ns, m.id, len(m.points)) for m in markers[1:]] == [("road", 9, 1), ("building", 13, 2),

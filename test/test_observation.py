@@ -125,7 +125,8 @@ def test_occupied_mask_mode_pins_hits(pipeline, scan):
 @SLOW
 @given(scan=scans())
 def test_eval_predictor_obeys_the_observation(tiny_models, tmp_path, scan):
-    from olsd_ros.eval.harness import EvalSettings, make_predictor
+    from olsd_ros.eval.predictors import make_predictor
+    from olsd_ros.eval.settings import EvalSettings
 
     points, labels = scan
     predictor = make_predictor(EvalSettings(str(tmp_path), str(tmp_path / "out"), model=str(tiny_models),

@@ -12,7 +12,9 @@ import torch
 import torch.nn.functional as F
 import yaml
 
+from olsd_ros.checkpoint import CheckpointError
 from olsd_ros.cli.main import main
+from olsd_ros.config import ConfigError
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import DataFormatError
 from olsd_ros.grid.voxelize import occupancy
@@ -21,8 +23,7 @@ from olsd_ros.segment.model import Segmenter, hit_labels, hit_loss
 from olsd_ros.segment.task import SegmentTask
 from olsd_ros.spec import KITTI
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.checkpoint import CheckpointError
-from olsd_ros.train.config import ConfigError, load_config
+from olsd_ros.train.config import load_config
 from olsd_ros.train.trainer import Trainer
 
 TINY = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs" / "segment_tiny.yaml"

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import torch
 
+from olsd_ros.config import ConfigError
 from olsd_ros.data.semantickitti import write_voxel_labels
 from olsd_ros.diffusion import RePaint
 from olsd_ros.grid.voxelize import coarse_occupancy
@@ -14,7 +15,7 @@ from olsd_ros.spec import KITTI
 from olsd_ros.structure import StructureModel, StructureUNet, scan_condition
 from olsd_ros.structure.dataset import split_signal
 from olsd_ros.structure.task import StructureTask
-from olsd_ros.train.config import ConfigError, load_config
+from olsd_ros.train.config import load_config
 from olsd_ros.train.trainer import Trainer
 
 TINY = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs" / "structure_tiny.yaml"

@@ -9,8 +9,9 @@ import torch
 import yaml
 from toy_task import ToyTask
 
-from olsd_ros.train.checkpoint import CheckpointError, load_model
-from olsd_ros.train.config import ConfigError, load_config
+from olsd_ros.checkpoint import CheckpointError, load_model
+from olsd_ros.config import ConfigError
+from olsd_ros.train.config import load_config
 from olsd_ros.train.sampler import VirtualIndexSampler
 from olsd_ros.train.trainer import Trainer
 

@@ -9,10 +9,10 @@ import torch
 import yaml
 from toy_scenes import toy_grid, write_toy_sequences
 
+from olsd_ros.checkpoint import CheckpointError
 from olsd_ros.cli.main import main
 from olsd_ros.nn import extract_patches
 from olsd_ros.spec import KITTI
-from olsd_ros.train.checkpoint import CheckpointError
 from olsd_ros.vae.model import GraphVAE, VAEConfig
 from olsd_ros.vae.pretrained import load_vae
 

@@ -18,7 +18,7 @@ from olsd_ros.models_dir import (
 )
 
 if TYPE_CHECKING:
-    from olsd_ros.eval.harness import EvalSettings
+    from olsd_ros.eval.settings import EvalSettings
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -78,7 +78,7 @@ def add_conditioning_args(p: argparse.ArgumentParser) -> None:
 
 def settings(args: argparse.Namespace) -> EvalSettings:
     """EvalSettings from parsed arguments."""
-    from olsd_ros.eval.harness import EvalSettings
+    from olsd_ros.eval.settings import EvalSettings
     from olsd_ros.eval.sources import SourceOptions
 
     source = SourceOptions(args.ground_truth, args.accumulate, args.odom_frame, args.topic, args.max_range)

@@ -20,11 +20,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_eval(args: argparse.Namespace) -> int:
+    from olsd_ros.config import resolve_device
     from olsd_ros.models_dir import stage_dir
     from olsd_ros.spec import get_spec
     from olsd_ros.structure.evaluate import coarse_iou, held_out_frames
     from olsd_ros.structure.model import StructureModel
-    from olsd_ros.train.config import resolve_device
 
     device = resolve_device(args.device)
     model = StructureModel.from_pretrained(stage_dir(args.model, "structure"), device)

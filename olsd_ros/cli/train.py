@@ -31,7 +31,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from olsd_ros.train.config import ConfigError, load_config
+    from olsd_ros.config import ConfigError
+    from olsd_ros.train.config import load_config
     from olsd_ros.train.trainer import Trainer
 
     cfg = load_config(args.config, {"out": args.out, "device": args.device})

@@ -22,11 +22,11 @@ def run_eval(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
+    from olsd_ros.checkpoint import read_config
+    from olsd_ros.config import resolve_device
     from olsd_ros.data.ssc_dataset import SemanticGridDataset
     from olsd_ros.models_dir import stage_dir
     from olsd_ros.spec import get_spec
-    from olsd_ros.train.checkpoint import read_config
-    from olsd_ros.train.config import resolve_device
     from olsd_ros.vae.evaluate import evaluate_reconstruction
     from olsd_ros.vae.pretrained import load_vae
 

@@ -22,32 +22,16 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from olsd_ros.data import pointcloud2 as pc2
+from olsd_ros.data import rosbag_messages as rm
 from olsd_ros.data import semantickitti as sk
+from olsd_ros.data.rosbag_messages import CLOUD_TYPE, TF_TYPE
 from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
 
 KITTI_EPOCH_NS = 1_317_600_000 * 10**9
 """Default stamp of times.txt t = 0: 2011-10-03 00:00:00 UTC (KITTI odometry 00 was recorded that day)."""
 
-CLOUD_TYPE = "sensor_msgs/msg/PointCloud2"
-TF_TYPE = "tf2_msgs/msg/TFMessage"
 STORAGES = ("mcap", "sqlite3")
-
-
-def _typestore() -> Any:
-    from rosbags.typesys import Stores, get_typestore
-
-    return get_typestore(Stores.ROS2_JAZZY)
-
-
-def _qos(transient_local: bool) -> Any:
-    """Reliable keep-last QoS; transient-local depth 1 for latched topics, volatile depth 10 otherwise."""
-    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
-
-    durability = QosDurability.TRANSIENT_LOCAL if transient_local else QosDurability.VOLATILE
-    default = QosTime(0, 0)
-    return Qos(QosHistory.KEEP_LAST, 1 if transient_local else 10, QosReliability.RELIABLE, durability,
-               default, default, QosLiveliness.AUTOMATIC, default, False)
 
 
 def matrix_to_quaternion(matrix: np.ndarray) -> np.ndarray:
@@ -74,40 +58,6 @@ def quaternion_to_matrix(translation: np.ndarray, quaternion: np.ndarray) -> np.
     ]
     out[:3, 3] = translation
     return out
-
-
-class _Messages:
-    """Builders of the rosbags message objects the writer needs."""
-
-    def __init__(self, typestore: Any) -> None:
-        self.types = typestore.types
-
-    def header(self, stamp_ns: int, frame_id: str) -> Any:
-        t = self.types
-        stamp = t["builtin_interfaces/msg/Time"](sec=stamp_ns // 10**9, nanosec=stamp_ns % 10**9)
-        return t["std_msgs/msg/Header"](stamp=stamp, frame_id=frame_id)
-
-    def cloud(self, stamp_ns: int, frame_id: str, cloud: pc2.PointCloud) -> Any:
-        field = self.types["sensor_msgs/msg/PointField"]
-        return self.types[CLOUD_TYPE](
-            header=self.header(stamp_ns, frame_id), height=cloud.height, width=cloud.width,
-            fields=[field(name=f.name, offset=f.offset, datatype=f.datatype, count=f.count) for f in cloud.fields],
-            is_bigendian=cloud.is_bigendian, point_step=cloud.point_step, row_step=cloud.row_step,
-            data=np.frombuffer(cloud.data, dtype=np.uint8), is_dense=cloud.is_dense,
-        )
-
-    def tf(self, stamp_ns: int, parent: str, child: str, pose: np.ndarray) -> Any:
-        """TFMessage with one transform: `pose` [4, 4] of `child` in `parent`."""
-        t = self.types
-        (tx, ty, tz), (qx, qy, qz, qw) = pose[:3, 3], matrix_to_quaternion(pose)
-        transform = t["geometry_msgs/msg/Transform"](
-            translation=t["geometry_msgs/msg/Vector3"](x=float(tx), y=float(ty), z=float(tz)),
-            rotation=t["geometry_msgs/msg/Quaternion"](x=float(qx), y=float(qy), z=float(qz), w=float(qw)),
-        )
-        stamped = t["geometry_msgs/msg/TransformStamped"](
-            header=self.header(stamp_ns, parent), child_frame_id=child, transform=transform
-        )
-        return t[TF_TYPE](transforms=[stamped])
 
 
 @contextmanager
@@ -145,28 +95,30 @@ def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, stor
         raise OlsdError(f"unknown bag storage {storage!r}; expected one of {STORAGES}")
     seq = SequenceReader(seq_dir)
     out_dir = Path(out_dir)
-    typestore = _typestore()
-    build = _Messages(typestore)
     stamps = [epoch_ns + round(float(seq.times[i]) * 1e9) for i in seq.frame_ids]
     with _atomic_dir(out_dir, overwrite) as path:
         writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin[storage.upper()])
         with writer:
             conns = {
-                name: writer.add_connection(name, msgtype, typestore=typestore, offered_qos_profiles=[_qos(latched)])
+                name: writer.add_connection(name, msgtype, typestore=rm.typestore(),
+                                            offered_qos_profiles=[rm.qos(latched)])
                 for name, msgtype, latched in ((topic, CLOUD_TYPE, False), ("/tf", TF_TYPE, False),
                                                ("/tf_static", TF_TYPE, True))
             }
 
             def write(name: str, stamp: int, msg: Any) -> None:
-                writer.write(conns[name], stamp, typestore.serialize_cdr(msg, msg.__msgtype__))
+                writer.write(conns[name], stamp, rm.serialize(msg))
 
-            write("/tf_static", stamps[0], build.tf(stamps[0], frame, camera_frame, np.linalg.inv(seq.tr_velo_to_cam)))
+            def tf(stamp: int, parent: str, child: str, pose: np.ndarray) -> Any:
+                return rm.tf_message(stamp, parent, child, pose[:3, 3], matrix_to_quaternion(pose))
+
+            write("/tf_static", stamps[0], tf(stamps[0], frame, camera_frame, np.linalg.inv(seq.tr_velo_to_cam)))
             frames = tqdm(zip(seq.frame_ids, stamps, strict=True), total=len(seq), desc=f"bag {out_dir.name}",
                           unit="scan", disable=not progress)
             for frame_id, stamp in frames:
                 cloud = pc2.pack_columns(pc2.kitti_columns(*_scan_and_labels(seq.root, frame_id, with_labels)))
-                write(topic, stamp, build.cloud(stamp, frame, cloud))
-                write("/tf", stamp, build.tf(stamp, odom_frame, frame, seq.poses[frame_id]))
+                write(topic, stamp, rm.cloud_message(cloud, stamp, frame))
+                write("/tf", stamp, tf(stamp, odom_frame, frame, seq.poses[frame_id]))
     return out_dir
 
 
@@ -213,7 +165,7 @@ def _open_bag(path: str | os.PathLike) -> Iterator[Any]:
         raise DataFormatError(f"{path}: not a ROS 2 bag (no metadata.yaml); if its .mcap or .db3 file is there, "
                               "`ros2 bag reindex` rebuilds the metadata")
     try:
-        with AnyReader([path], default_typestore=_typestore()) as reader:
+        with AnyReader([path], default_typestore=rm.typestore()) as reader:
             yield reader
     except DataFormatError:
         raise
@@ -265,7 +217,7 @@ def _salvaged_messages(path: Path, mcap: Path, topic: str | None) -> Iterator[tu
 
     topic None: the first PointCloud2 topic met. Raises DataFormatError at a corrupt record.
     """
-    typestore, schemas, channels = _typestore(), {}, {}
+    typestore, schemas, channels = rm.typestore(), {}, {}
     try:
         for op, content in _mcap_records(mcap.read_bytes(), len(MCAP_MAGIC)):
             if op == MCAP_SCHEMA:

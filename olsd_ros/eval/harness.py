@@ -1,11 +1,8 @@
 """Offline evaluation (`olsd eval`): every frame of a sequence or bag through a method, scored and timed.
 
-Methods: `olsd` (the completion pipeline) and `scan` (the voxelized input as the prediction: the
-"scan alone" baseline). With point labels the scan baseline predicts their per-voxel majority; a voxel hit
-only by unlabeled points is predicted empty (it has no class). Without labels it knows occupancy only: its
-voxels are scored as one placeholder class, so only completion IoU / precision / recall mean anything,
-and mIoU and per-class IoU are reported as null. `lmscnet` is the LMSCNet-style regression baseline
-(olsd_ros/lmscnet; `--model` is its model dir from `olsd train lmscnet`).
+Methods: olsd_ros/eval/predictors.py (`olsd`, `scan`, `lmscnet`). The label-less scan baseline knows occupancy
+only: its voxels are scored as one placeholder class, so only completion IoU / precision / recall mean anything,
+and mIoU and per-class IoU are reported as null.
 
 Outputs under OUT: report.json (after every frame), predictions/*.npz, results/ (mcap bag of the node's
 output topics), frame_NNNNNN.png (input | prediction | truth, every `png_every`-th evaluated frame).
@@ -16,137 +13,24 @@ from __future__ import annotations
 import shutil
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
 from olsd_ros.eval import results
 from olsd_ros.eval.metrics import SSCConfusion
+from olsd_ros.eval.predictors import check_method, make_predictor
 from olsd_ros.eval.report import COMPLETED, FAILED, Report
-from olsd_ros.eval.sources import EvalFrame, SourceOptions, Truth, frames_with_truth, input_kind
+from olsd_ros.eval.settings import EvalSettings
+from olsd_ros.eval.sources import EvalFrame, Truth, frames_with_truth, input_kind
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.grid.clean import clean_points, usable
-from olsd_ros.models_dir import (
-    COMPLETION_CONDITIONING,
-    COMPLETION_MASK_MODE,
-    COMPLETION_MIN_SEEN,
-    COMPLETION_STEPS,
-    stage_dir,
-)
-from olsd_ros.spec import SceneSpec, get_spec
+from olsd_ros.grid.clean import usable
+from olsd_ros.spec import SceneSpec
 from olsd_ros.taxonomy import IGNORE
-
-METHODS = ("olsd", "scan", "lmscnet")
-PLANNED_METHODS: tuple[str, ...] = ()
-
-
-@dataclass(frozen=True)
-class EvalSettings:
-    """One evaluation run; `preset` is the scene of the scan baseline (olsd takes its model's)."""
-
-    input: str
-    out: str
-    method: str = "olsd"
-    model: str | None = None
-    preset: str = "kitti"
-    structure_steps: int = COMPLETION_STEPS
-    latent_steps: int = COMPLETION_STEPS
-    mask_mode: str = COMPLETION_MASK_MODE
-    conditioning: str = COMPLETION_CONDITIONING
-    guidance: float = 1.0
-    segment: bool = True
-    min_seen: float = COMPLETION_MIN_SEEN
-    use_labels: bool = False
-    keep_observed: bool = True
-    structure: str = "predicted"
-    seed: int = 0
-    max_range: float = 80.0
-    device: str = "auto"
-    frames: int | None = None
-    png_every: int = 5
-    resume: bool = False
-    overwrite: bool = False
-    source: SourceOptions = field(default_factory=SourceOptions)
-
-    @property
-    def semantic(self) -> bool:
-        """Whether the predictions carry classes (all but the label-less scan baseline)."""
-        return self.method != "scan" or self.use_labels
-
-
-@dataclass
-class Prediction:
-    """grid uint8 [X, Y, Z] learning ids (255 = occupied, class unknown), per-stage timings in ms."""
-
-    grid: np.ndarray
-    timings_ms: dict[str, float]
-    notes: list[str]
-
-
-class Predictor(Protocol):
-    spec: SceneSpec
-
-    def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction: ...
-
-
-class OlsdPredictor:
-    """The completion pipeline with the run's sampling options."""
-
-    def __init__(self, s: EvalSettings) -> None:
-        from olsd_ros.pipeline import CompletionPipeline
-
-        if s.model is None:
-            raise OlsdError("--method olsd needs --model DIR (with vae/, structure/, latent/)")
-        self.pipeline = CompletionPipeline.from_pretrained(s.model, s.device)
-        self.pipeline.conditioning(s.conditioning)  # OlsdError now if the models cannot do it
-        self.spec, self.s = self.pipeline.spec, s
-
-    def predict(self, xyz: np.ndarray, labels: np.ndarray | None, structure: np.ndarray | None = None) -> Prediction:
-        s = self.s
-        c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
-                                   max_range=s.max_range, keep_observed=s.keep_observed, structure=structure,
-                                   conditioning=s.conditioning, guidance=s.guidance, segment=s.segment,
-                                   min_seen=s.min_seen)
-        return Prediction(c.grid, c.timings_ms, c.notes)
-
-
-class ScanBaseline:
-    """The voxelized scan (within max_range) as the prediction."""
-
-    def __init__(self, s: EvalSettings) -> None:
-        self.spec, self.max_range = get_spec(s.preset), s.max_range
-
-    def predict(self, xyz: np.ndarray, labels: np.ndarray | None) -> Prediction:
-        t0 = time.perf_counter()
-        clean = clean_points(xyz, self.max_range)
-        if labels is None:
-            grid = vz.occupancy(clean.xyz, self.spec).astype(np.uint8) * np.uint8(IGNORE)
-        else:
-            grid = vz.semantic_grid(clean.xyz, labels[clean.keep], self.spec)
-        ms = (time.perf_counter() - t0) * 1e3
-        return Prediction(grid, {"voxelize": ms, "total": ms}, clean.notes())
-
-
-def check_method(method: str) -> None:
-    if method in PLANNED_METHODS:
-        raise OlsdError(f"--method {method} is not implemented yet (planned); choose one of {METHODS}")
-    if method not in METHODS:
-        raise OlsdError(f"unknown --method {method!r}; choose one of {METHODS}")
-
-
-def make_predictor(s: EvalSettings) -> Predictor:
-    check_method(s.method)
-    if s.method == "lmscnet":
-        from olsd_ros.lmscnet.predictor import LMSCNetPredictor
-
-        if s.model is None:
-            raise OlsdError("--method lmscnet needs --model DIR (an `olsd train lmscnet` model dir)")
-        return LMSCNetPredictor.from_pretrained(stage_dir(s.model, "lmscnet"), s.device, s.max_range)
-    return OlsdPredictor(s) if s.method == "olsd" else ScanBaseline(s)
 
 
 def setting_of(s: EvalSettings) -> dict[str, Any]:
@@ -262,10 +146,7 @@ class Harness:
         try:
             labels = self._labels(frame)
             structure = self._structure(truth)
-            if structure is not None and self.s.method == "olsd":
-                pred = self.predictor.predict(frame.xyz, labels, structure=structure)
-            else:
-                pred = self.predictor.predict(frame.xyz, labels)
+            pred = self.predictor.predict(frame.xyz, labels, structure)
             if structure is not None:
                 pred.grid = within_structure(pred.grid, structure, self.spec)
         except (OlsdError, RuntimeError) as exc:

@@ -21,12 +21,12 @@ from safetensors import safe_open
 from safetensors.torch import load_file, save_file
 from tqdm import tqdm
 
+from olsd_ros.checkpoint import read_config
 from olsd_ros.data.atomic import atomic_path, write_text
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
 from olsd_ros.errors import OlsdError
 from olsd_ros.latent.graphs import LATENT_DEPTH, canonical_order
 from olsd_ros.spec import get_spec
-from olsd_ros.train.checkpoint import read_config
 from olsd_ros.vae.model import GraphVAE
 from olsd_ros.vae.pretrained import load_vae
 

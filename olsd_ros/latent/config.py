@@ -7,10 +7,10 @@ from typing import Any
 
 import torch
 
+from olsd_ros.config import ConfigError, checked
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 from olsd_ros.latent.graphs import LATENT_DEPTH
 from olsd_ros.latent.unet import LatentUNet
-from olsd_ros.train.config import ConfigError, checked
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ from safetensors.torch import load_file, save_file
 from torch.utils.data import Dataset
 from tqdm import tqdm
 
+from olsd_ros.checkpoint import read_config
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.data.atomic import atomic_path
 from olsd_ros.data.ssc_dataset import list_voxel_frames, scan_path
@@ -26,7 +27,6 @@ from olsd_ros.latent.condition import node_condition, scan_condition
 from olsd_ros.latent.graphs import graphs_to, latent_graphs, place_scenes
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec
-from olsd_ros.train.checkpoint import read_config
 from olsd_ros.vae.graphs import OctreeGraphs
 
 

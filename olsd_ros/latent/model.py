@@ -11,12 +11,12 @@ from pathlib import Path
 
 import torch
 
+from olsd_ros.checkpoint import CheckpointError, load_model, read_config
 from olsd_ros.diffusion import ModelFn, RePaint, masked_sample, sample
 from olsd_ros.latent.condition import node_condition
 from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
 from olsd_ros.latent.unet import LatentUNet
-from olsd_ros.train.checkpoint import CheckpointError, load_model, read_config
 from olsd_ros.vae.graphs import OctreeGraphs
 
 STAGE = "latent"

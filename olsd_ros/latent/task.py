@@ -21,6 +21,7 @@ import torch.nn.functional as F
 from torch import nn
 from torch.utils.data import Dataset
 
+from olsd_ros.config import ConfigError, checked, resolve_device
 from olsd_ros.diffusion import randn, sample
 from olsd_ros.latent.cache import build_latent_cache, read_index, vae_checksum
 from olsd_ros.latent.condition import num_channels
@@ -29,7 +30,7 @@ from olsd_ros.latent.dataset import LatentBatch, LatentCacheDataset, build_condi
 from olsd_ros.latent.graphs import LATENT_DEPTH
 from olsd_ros.latent.model import as_model_fn
 from olsd_ros.spec import get_spec
-from olsd_ros.train.config import ConfigError, TrainConfig, checked, resolve_device, sequence_names
+from olsd_ros.train.config import TrainConfig, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 1, "steps": 10}
 DATA_KEYS = ("cache", "val_cache", "vae", "root", "val_root", "train_sequences", "val_sequences", "segment",

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
+from olsd_ros.config import ConfigError, checked
 from olsd_ros.lmscnet.model import LMSCNet
-from olsd_ros.train.config import ConfigError, checked
 
 Shape3 = tuple[int, int, int]
 

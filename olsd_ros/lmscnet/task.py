@@ -18,13 +18,14 @@ import torch
 from torch import nn
 from torch.utils.data import Dataset
 
+from olsd_ros.config import ConfigError, checked
 from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.dataset import ScanCompletionDataset, target_grid
 from olsd_ros.lmscnet.model import predict_labels, ssc_loss
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.config import ConfigError, TrainConfig, checked, sequence_names
+from olsd_ros.train.config import TrainConfig, sequence_names
 
 DATA_KEYS = ("root", "val_root", "train_sequences", "val_sequences", "augment", "crop")
 Batch = tuple[torch.Tensor, torch.Tensor]

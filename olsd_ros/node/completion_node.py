@@ -37,6 +37,7 @@ from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 
 from olsd_ros.errors import OlsdError
+from olsd_ros.grid.cloud import grid_cloud
 from olsd_ros.models_dir import (
     COMPLETION_CONDITIONING,
     COMPLETION_MASK_MODE,
@@ -270,8 +271,8 @@ class CompletionNode(Node):
 
     def _publish(self, completion: Completion, header: Header, settings: Settings, generation: int) -> bool:
         """Publish the clouds of `completion` unless a reset happened since the scan arrived."""
-        cloud = messages.to_ros_cloud(messages.grid_cloud(completion.grid, self.spec), header)
-        observed = (messages.to_ros_cloud(messages.grid_cloud(completion.observed, self.spec), header)
+        cloud = messages.to_ros_cloud(grid_cloud(completion.grid, self.spec), header)
+        observed = (messages.to_ros_cloud(grid_cloud(completion.observed, self.spec), header)
                     if settings.publish_observed else None)
         with self._lock:
             if generation != self._generation:
@@ -313,7 +314,7 @@ class CompletionNode(Node):
             self._latest = None
             self._summary_prev = Snapshot()
             header = Header(stamp=self.get_clock().now().to_msg(), frame_id=self.settings.frame_id or self._last_frame)
-            empty = messages.to_ros_cloud(messages.grid_cloud(np.zeros(self.spec.grid, np.uint8), self.spec), header)
+            empty = messages.to_ros_cloud(grid_cloud(np.zeros(self.spec.grid, np.uint8), self.spec), header)
             self._completed_pub.publish(empty)
             self._observed_pub.publish(empty)
             self._marker_pub.publish(MarkerArray(markers=[messages.delete_all(header)]))

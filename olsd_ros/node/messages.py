@@ -14,32 +14,9 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from olsd_ros.data import pointcloud2 as pc2
+from olsd_ros.grid.cloud import class_voxels
 from olsd_ros.node.stats import COMPLETED, FAILED, REJECTED, Snapshot
 from olsd_ros.spec import SceneSpec
-from olsd_ros.taxonomy import IGNORE
-
-
-def class_name(spec: SceneSpec, learning_id: int) -> str:
-    """The taxonomy name of a learning id ("unlabeled" for 255)."""
-    return "unlabeled" if learning_id == IGNORE else spec.taxonomy.class_names[learning_id]
-
-
-def occupied_voxels(grid: np.ndarray, spec: SceneSpec) -> tuple[np.ndarray, np.ndarray]:
-    """Centres float32 [M, 3] and ids uint8 [M] of the non-empty voxels, in x-outermost order."""
-    if grid.shape != spec.grid:
-        raise ValueError(f"grid shape {grid.shape} does not match the {spec.name} grid {spec.grid}")
-    index = np.argwhere(grid)
-    return spec.voxel_centers(index), grid[tuple(index.T)]
-
-
-def grid_cloud(grid: np.ndarray, spec: SceneSpec) -> pc2.PointCloud:
-    """x, y, z float32 voxel centres, `label` uint32 learning id, `rgb` packed float32 taxonomy colour."""
-    centers, ids = occupied_voxels(grid, spec)
-    return pc2.pack_columns([
-        pc2.Column("x", centers[:, 0], pc2.FLOAT32), pc2.Column("y", centers[:, 1], pc2.FLOAT32),
-        pc2.Column("z", centers[:, 2], pc2.FLOAT32), pc2.Column("label", ids.astype(np.uint32), pc2.UINT32),
-        pc2.Column("rgb", pc2.pack_rgb(spec.taxonomy.color_of(ids)), pc2.FLOAT32),
-    ])
 
 
 def to_ros_cloud(cloud: pc2.PointCloud, header: Header) -> PointCloud2:
@@ -58,16 +35,15 @@ def delete_all(header: Header) -> Marker:
 
 def semantic_markers(grid: np.ndarray, spec: SceneSpec, header: Header) -> MarkerArray:
     """A DELETEALL, then one CUBE_LIST per present class (namespace = class name, id = learning id)."""
-    centers, ids = occupied_voxels(grid, spec)
     markers = [delete_all(header)]
     size = float(spec.voxel_size)
-    for learning_id in np.unique(ids).tolist():
-        r, g, b = (spec.taxonomy.color_of(np.uint8(learning_id)) / 255.0).tolist()
-        marker = Marker(header=header, ns=class_name(spec, learning_id), id=learning_id, type=Marker.CUBE_LIST,
+    for voxels in class_voxels(grid, spec):
+        r, g, b = voxels.rgb
+        marker = Marker(header=header, ns=voxels.name, id=voxels.learning_id, type=Marker.CUBE_LIST,
                         action=Marker.ADD, color=ColorRGBA(r=r, g=g, b=b, a=1.0))
         marker.pose.orientation.w = 1.0
         marker.scale.x = marker.scale.y = marker.scale.z = size
-        marker.points = [Point(x=x, y=y, z=z) for x, y, z in centers[ids == learning_id].tolist()]
+        marker.points = [Point(x=x, y=y, z=z) for x, y, z in voxels.centers.tolist()]
         markers.append(marker)
     return MarkerArray(markers=markers)
 

@@ -9,13 +9,13 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from olsd_ros.checkpoint import CONFIG, CheckpointError, describes_weights, load_model
+from olsd_ros.config import ConfigError, resolve_device
 from olsd_ros.errors import DataFormatError
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.model import LMSCNet
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.checkpoint import CONFIG, CheckpointError, describes_weights, load_model
-from olsd_ros.train.config import ConfigError, resolve_device
 
 STAGE = "segment"
 

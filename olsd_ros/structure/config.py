@@ -5,10 +5,10 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
+from olsd_ros.config import ConfigError, checked
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 from olsd_ros.structure.condition import FEATURES
 from olsd_ros.structure.unet import StructureUNet
-from olsd_ros.train.config import ConfigError, checked
 
 
 @dataclass(frozen=True)

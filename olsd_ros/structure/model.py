@@ -6,10 +6,10 @@ from pathlib import Path
 
 import torch
 
+from olsd_ros.checkpoint import load_model
 from olsd_ros.diffusion import ModelFn, RePaint, masked_sample, sample
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.unet import StructureUNet
-from olsd_ros.train.checkpoint import load_model
 
 STAGE = "structure"
 

@@ -17,13 +17,14 @@ import torch.nn.functional as F
 from torch import nn
 from torch.utils.data import Dataset
 
+from olsd_ros.config import ConfigError, checked
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
 from olsd_ros.diffusion import randn, sample
 from olsd_ros.spec import get_spec
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.dataset import ScanStructureDataset, split_signal
 from olsd_ros.structure.model import as_model_fn
-from olsd_ros.train.config import ConfigError, TrainConfig, checked, sequence_names
+from olsd_ros.train.config import TrainConfig, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 4, "steps": 10}
 DATA_KEYS = ("root", "val_root", "train_sequences", "val_sequences", "augment")

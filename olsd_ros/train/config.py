@@ -6,14 +6,9 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-import torch
 import yaml
 
-from olsd_ros.errors import OlsdError
-
-
-class ConfigError(OlsdError):
-    """A training config is missing a key, has an unknown one, or a value of the wrong kind."""
+from olsd_ros.config import ConfigError
 
 
 @dataclass
@@ -82,29 +77,10 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Tr
     return cfg
 
 
-def resolve_device(name: str) -> torch.device:
-    """'auto' -> cuda when available else cpu; otherwise the named device (error if CUDA is absent)."""
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    if name.startswith("cuda") and not torch.cuda.is_available():
-        raise ConfigError(f"device {name!r} requested but CUDA is not available; use 'cpu' or 'auto'")
-    try:
-        return torch.device(name)
-    except RuntimeError:
-        raise ConfigError(f"unknown device {name!r}; use auto, cpu or cuda[:N]") from None
-
-
 def sequence_names(values: Any, key: str) -> list[str]:
     """YAML sequence ids as folder names (a bare 0 or 00 in YAML is the int 0 -> '00')."""
     if not isinstance(values, list) or not values:
         raise ConfigError(f"data: {key} must be a non-empty list of sequence names")
     return [f"{v:02d}" if isinstance(v, int) else str(v) for v in values]
 
-
-def checked(values: dict[str, Any], known: Any, where: str) -> dict[str, Any]:
-    """`values` if all its keys are `known`; ConfigError naming the unknown ones otherwise."""
-    unknown = sorted(set(values) - set(known))
-    if unknown:
-        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
-    return values
 

@@ -20,9 +20,10 @@ from torch.nn.parallel import DistributedDataParallel
 from torch.utils.data import DataLoader, Dataset
 from tqdm import tqdm
 
+from olsd_ros.checkpoint import CheckpointError, git_revision, load_model, save_model, save_tensors
+from olsd_ros.config import resolve_device
 from olsd_ros.data.atomic import write_text
-from olsd_ros.train.checkpoint import CheckpointError, git_revision, load_model, save_model, save_tensors
-from olsd_ros.train.config import TrainConfig, resolve_device
+from olsd_ros.train.config import TrainConfig
 from olsd_ros.train.distributed import DistInfo, all_reduce_mean, init_distributed, shutdown
 from olsd_ros.train.ema import EMA
 from olsd_ros.train.sampler import VirtualIndexSampler

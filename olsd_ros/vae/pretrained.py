@@ -6,7 +6,7 @@ from pathlib import Path
 
 import torch
 
-from olsd_ros.train.checkpoint import CheckpointError, load_model
+from olsd_ros.checkpoint import CheckpointError, load_model
 from olsd_ros.vae.model import GraphVAE, VAEConfig
 
 

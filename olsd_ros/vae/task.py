@@ -12,11 +12,12 @@ import torch.nn.functional as F
 from torch import nn
 from torch.utils.data import Dataset
 
+from olsd_ros.config import ConfigError
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
 from olsd_ros.nn import extract_patches, patches_at
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.train.config import ConfigError, TrainConfig
+from olsd_ros.train.config import TrainConfig
 from olsd_ros.vae.evaluate import evaluate_reconstruction
 from olsd_ros.vae.model import GraphVAE, VAEConfig
 
