@@ -68,3 +68,4 @@ def test_every_path_drops_the_same_points(tiny_models):
     msg = SimpleNamespace(**vars(cloud), header=SimpleNamespace(frame_id="velodyne"))  # a message without rclpy
     node_points = prepare(msg, spec, False, 30.0).points
     np.testing.assert_array_equal(vz.occupancy(node_points, spec), want)
+

@@ -9,10 +9,8 @@ Header stamps and bag timestamps are `epoch_ns + times.txt`, in ns.
 from __future__ import annotations
 
 import os
-import shutil
 import sqlite3
 import struct
-import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -24,6 +22,7 @@ import numpy as np
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import rosbag_messages as rm
 from olsd_ros.data import semantickitti as sk
+from olsd_ros.data.atomic import atomic_dir
 from olsd_ros.data.rosbag_messages import CLOUD_TYPE, TF_TYPE
 from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
@@ -61,23 +60,16 @@ def quaternion_to_matrix(translation: np.ndarray, quaternion: np.ndarray) -> np.
 
 
 @contextmanager
-def _atomic_dir(out_dir: Path, overwrite: bool) -> Iterator[Path]:
-    """Yield a not-yet-existing path, in a temp dir beside `out_dir`, that becomes `out_dir` on success."""
+def _bag_dir(out_dir: Path, overwrite: bool) -> Iterator[Path]:
+    """atomic_dir of a bag folder, refusing to replace anything but a bag (and a bag without `overwrite`)."""
     empty_dir = out_dir.is_dir() and not any(out_dir.iterdir())
     if out_dir.exists() and not empty_dir:
         if not (out_dir / "metadata.yaml").is_file():
             raise OutputExistsError(f"{out_dir}: exists and is not a ROS 2 bag (no metadata.yaml); choose another path")
         if not overwrite:
             raise OutputExistsError(f"{out_dir}: a bag exists already; pass --overwrite (overwrite=True) to replace it")
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".part", dir=out_dir.parent))
-    try:
-        yield tmp / out_dir.name
-        if out_dir.exists():
-            os.replace(out_dir, tmp / "old")
-        os.replace(tmp / out_dir.name, out_dir)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+    with atomic_dir(out_dir) as path:
+        yield path
 
 
 def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, storage: str = "mcap",
@@ -96,7 +88,7 @@ def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, stor
     seq = SequenceReader(seq_dir)
     out_dir = Path(out_dir)
     stamps = [epoch_ns + round(float(seq.times[i]) * 1e9) for i in seq.frame_ids]
-    with _atomic_dir(out_dir, overwrite) as path:
+    with _bag_dir(out_dir, overwrite) as path:
         writer = Writer(path, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin[storage.upper()])
         with writer:
             conns = {

@@ -10,16 +10,13 @@ serialized with rosbags (data/rosbag_messages.py; no rclpy) and stored as mcap.
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from olsd_ros.data import rosbag_messages as rm
-from olsd_ros.data.atomic import atomic_path
+from olsd_ros.data.atomic import atomic_dir, atomic_path
 from olsd_ros.grid.cloud import class_voxels, grid_cloud
 from olsd_ros.spec import SceneSpec
 
@@ -54,9 +51,8 @@ def write_results_bag(out: Path, frames: list[dict[str, Any]], spec: SceneSpec) 
     from rosbags.rosbag2 import StoragePlugin, Writer
 
     final = out / "results"
-    tmp = Path(tempfile.mkdtemp(prefix=".results.", suffix=".part", dir=out))
-    try:
-        writer = Writer(tmp / "results", version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP)
+    with atomic_dir(final) as tmp:
+        writer = Writer(tmp, version=Writer.VERSION_LATEST, storage_plugin=StoragePlugin.MCAP)
         with writer:
             conns = {topic: writer.add_connection(topic, msgtype, typestore=rm.typestore(),
                                                   offered_qos_profiles=[rm.qos(transient_local=True)])
@@ -65,9 +61,4 @@ def write_results_bag(out: Path, frames: list[dict[str, Any]], spec: SceneSpec) 
                 grid = load_prediction(out, rec["frame"])
                 for topic, data in frame_messages(grid, spec, rec["stamp_ns"], rec["frame_id"]).items():
                     writer.write(conns[topic], rec["stamp_ns"], data)
-        if final.exists():
-            os.replace(final, tmp / "old")
-        os.replace(tmp / "results", final)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
     return final

@@ -6,8 +6,6 @@ A sequence is written into a hidden `.NN.partial-*` folder beside its final name
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from olsd_ros.data import semantickitti as sk
+from olsd_ros.data.atomic import atomic_dir
 from olsd_ros.data.sequence import write_sequence_meta
 from olsd_ros.errors import OlsdError
 from olsd_ros.grid.voxelize import occupancy
@@ -146,16 +145,9 @@ def synthesize_sequence(out: str | Path, seed: int, index: int = 0, opts: SynthO
     final = Path(out) / "sequences" / f"{index:02d}"
     if final.exists() and not overwrite:
         raise SynthError(f"{final} exists; choose another --out or pass --overwrite")
-    final.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{index:02d}.partial-", dir=final.parent))
-    try:
+    with atomic_dir(final) as tmp:
+        tmp.mkdir()
         stats = _write(tmp, opts, seed, index, progress)
-        if final.exists():
-            shutil.rmtree(final)
-        tmp.rename(final)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return final, stats
 
 
