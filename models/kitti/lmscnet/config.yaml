@@ -39,7 +39,7 @@ model:
 provenance:
   steps: 1500
   seed: 0
-  wall_time_s: 1807.4
+  wall_time_s: 1903.7
   world_size: 1
   device: cpu
   data:
@@ -72,14 +72,14 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 5
-  git_revision: 8981a2d3d4d9b88c4400bc4c688b4ff779c1b345
+  git_revision: 9a4248f4e829f201ffa9927d707e5bad495476e8
   torch: 2.13.0+cpu
-  date: '2026-12-15T05:49:21Z'
+  date: '2026-12-15T06:53:43Z'
   init_from:
     dir: models/kitti/lmscnet
-    sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
-    steps: 1600
-    wall_time_s: 1149.0
+    sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+    steps: 1500
+    wall_time_s: 1807.4
     data:
       root: data/synth_kitti_train
       train_sequences:
@@ -94,8 +94,27 @@ provenance:
       crop:
       - 128
       - 128
-    init_from: null
+    init_from:
+      dir: models/kitti/lmscnet
+      sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+      steps: 1600
+      wall_time_s: 1149.0
+      data:
+        root: data/synth_kitti_train
+        train_sequences:
+        - '00'
+        - '01'
+        - '02'
+        - '03'
+        - '04'
+        val_sequences:
+        - '05'
+        augment: true
+        crop:
+        - 128
+        - 128
+      init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+  sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
