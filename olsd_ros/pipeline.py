@@ -41,6 +41,7 @@ from olsd_ros.models_dir import (
     CONDITIONING_MODES,
     check_model_dir,
 )
+from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.segment.model import STAGE as SEGMENT_STAGE
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec, get_spec
@@ -48,7 +49,6 @@ from olsd_ros.structure.condition import FEATURE_REACH, scan_features
 from olsd_ros.structure.masks import check_mode, condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.vae.graphs import OctreeGraphs
 from olsd_ros.vae.model import GraphVAE
 from olsd_ros.vae.pretrained import load_vae
 

@@ -18,7 +18,7 @@ import numpy as np
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Header
 
-from olsd_ros.grid.cloud import grid_cloud
+from olsd_ros.data.grid_cloud import grid_cloud
 from olsd_ros.node.messages import semantic_markers, to_ros_cloud
 from olsd_ros.spec import KITTI
 

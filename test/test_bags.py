@@ -114,8 +114,8 @@ def test_tf_poses_equal_velodyne_poses(written, frame_ids, kitti_seq, storage):
     for stamp, frame_id in zip(odom.stamps_ns, frame_ids, strict=True):
         np.testing.assert_allclose(odom.pose_at(int(stamp)), poses[frame_id], atol=1e-6)
     assert np.abs(poses[frame_ids[-1]][:3, 3]).max() > 1.0  # the car moves: identity poses would fail
-    mid = (int(odom.stamps_ns[3]) + int(odom.stamps_ns[4])) // 2
-    np.testing.assert_allclose(odom.pose_at(mid)[:3, 3], (poses[3][:3, 3] + poses[4][:3, 3]) / 2, atol=1e-3)
+    mid = (int(odom.stamps_ns[1]) + int(odom.stamps_ns[2])) // 2
+    np.testing.assert_allclose(odom.pose_at(mid)[:3, 3], (poses[1][:3, 3] + poses[2][:3, 3]) / 2, atol=1e-3)
     with pytest.raises(DataFormatError, match="no pose at"):
         odom.pose_at(int(odom.stamps_ns[-1]) + 1)
     static = bags.read_trajectory(written[storage], "velodyne", "camera_gray_left")
@@ -193,7 +193,7 @@ def test_truncated_bag_gives_a_clear_error(written, tmp_path, storage):
         bags.bag_info(bag)
 
 
-def test_corrupt_message_keeps_the_frames_before_it(written, tmp_path):
+def test_corrupt_message_keeps_the_frames_before_it(written, frame_ids, tmp_path):
     bag = shutil.copytree(written["mcap"], tmp_path / "bad")
     data = bag / "mcap.mcap"
     raw = bytearray(data.read_bytes())
@@ -202,13 +202,13 @@ def test_corrupt_message_keeps_the_frames_before_it(written, tmp_path):
     while heads[-1] >= 0:
         heads.append(raw.find(pattern, heads[-1] + 1))
     heads.pop()
-    assert len(heads) == 10
-    raw[heads[4] + 16: heads[4] + 20] = (10**6).to_bytes(4, "little")
+    assert len(heads) == len(frame_ids) == 3
+    raw[heads[2] + 16: heads[2] + 20] = (10**6).to_bytes(4, "little")
     data.write_bytes(bytes(raw))
     frames = []
-    with pytest.raises(DataFormatError, match=r"bad: /velodyne_points message 4: .*row_step .* is less than width"):
+    with pytest.raises(DataFormatError, match=r"bad: /velodyne_points message 2: .*row_step .* is less than width"):
         frames.extend(bags.read_clouds(bag))
-    assert len(frames) == 4
+    assert len(frames) == 2
 
 
 def test_not_a_bag_and_wrong_topic(written, tmp_path):

@@ -155,8 +155,8 @@ def test_windows_clip_at_the_ends():
     assert [w for _, w in windows(range(2), 3)] == [[0, 1], [0, 1]]
 
 
-def test_accumulated_truth_on_the_real_sample_holds_the_scan(kitti_seq):
-    reader = SequenceReader(kitti_seq)
+def test_accumulated_truth_on_the_real_sample_holds_the_scan(full_kitti_seq):
+    reader = SequenceReader(full_kitti_seq)
     frames = [reader.frame(i) for i in range(2, 7)]  # frame 4 and K = 2 either side
     scans = [EvalFrame(f.index, 0, "velodyne", f.scan[:, :3], f.labels, f.pose) for f in frames]
     labels = [KITTI.taxonomy.to_learning(f.labels) for f in frames]

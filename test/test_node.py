@@ -21,8 +21,8 @@ from ros_helpers import PROFILE, ros_test_context
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
+from olsd_ros.data.grid_cloud import grid_cloud
 from olsd_ros.errors import OlsdError
-from olsd_ros.grid.cloud import grid_cloud
 from olsd_ros.grid.voxelize import occupancy, semantic_grid
 from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
 from olsd_ros.node import messages, params

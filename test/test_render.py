@@ -34,7 +34,7 @@ def test_render_cli_side_by_side(tmp_path, kitti_seq):
     rc = main(["render", "--scan", str(kitti_seq / "velodyne" / "000000.bin"),
                "--scan-labels", str(kitti_seq / "labels" / "000000.label"),
                "--input", str(kitti_seq / "voxels" / "000000.bin"),
-               "--truth", str(kitti_seq / "voxels" / "000005.bin"), "--out", str(out)])
+               "--truth", str(kitti_seq / "voxels" / "000000.invalid"), "--out", str(out)])
     assert rc == 0
     png = mpimg.imread(out)
     assert png.shape[1] > 2.5 * png.shape[0]  # three panels side by side

@@ -58,21 +58,21 @@ def test_replay_publishes_every_cloud_with_its_stamp_and_the_clock(kitti_bag, ro
         stats = replay(kitti_bag, opts, context=ros_context)
         elapsed = time.monotonic() - t0
         deadline = time.monotonic() + 10.0
-        while len(clouds) < 10 and time.monotonic() < deadline:
+        while len(clouds) < 3 and time.monotonic() < deadline:
             time.sleep(0.05)
     finally:
         executor.shutdown()
         node.destroy_node()
     expected = [c.stamp_ns for c in read_clouds(kitti_bag)]
     got = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in clouds]
-    assert stats.published["/velodyne_points"] == 10 and not stats.interrupted
+    assert stats.published["/velodyne_points"] == 3 and not stats.interrupted  # the 3 frames of test/data
     assert got == expected
     assert clouds[0].width > 100_000  # the full ~2 MB scans came through
     assert elapsed >= 0.9 * (expected[-1] - expected[0]) / 1e9 / 4.0  # paced, not dumped
     clock_ns = [c.clock.sec * 10**9 + c.clock.nanosec for c in clocks]
     assert clock_ns and expected[0] <= min(clock_ns) and max(clock_ns) <= expected[-1]
     if HAS_TF2:
-        assert stats.published["/tf"] == 10 and stats.published["/tf_static"] == 1
+        assert stats.published["/tf"] == 3 and stats.published["/tf_static"] == 1
     else:
         assert set(stats.skipped) == {"/tf", "/tf_static"} and "tf2_msgs" in stats.skipped["/tf"]
 

@@ -24,7 +24,7 @@ def test_results_messages_equal_the_nodes_cdr():
     serialization = pytest.importorskip("rclpy.serialization")
     from std_msgs.msg import Header
 
-    from olsd_ros.grid.cloud import grid_cloud
+    from olsd_ros.data.grid_cloud import grid_cloud
     from olsd_ros.node import messages
 
     grid, stamp_ns = toy_grid(), 1_317_600_000_123_456_789

@@ -19,14 +19,14 @@ def test_real_scan_and_labels(kitti_seq):
 
 
 def test_round_trips_are_exact(tmp_path, kitti_seq):
-    scan = sk.read_scan(kitti_seq / "velodyne" / "000005.bin")
+    scan = sk.read_scan(kitti_seq / "velodyne" / "000002.bin")
     sk.write_scan(tmp_path / "s.bin", scan)
-    assert (tmp_path / "s.bin").read_bytes() == (kitti_seq / "velodyne" / "000005.bin").read_bytes()
-    labels = sk.read_point_labels(kitti_seq / "labels" / "000005.label")
+    assert (tmp_path / "s.bin").read_bytes() == (kitti_seq / "velodyne" / "000002.bin").read_bytes()
+    labels = sk.read_point_labels(kitti_seq / "labels" / "000002.label")
     sk.write_point_labels(tmp_path / "l.label", labels & 0xFFFF, labels >> 16)
-    assert (tmp_path / "l.label").read_bytes() == (kitti_seq / "labels" / "000005.label").read_bytes()
+    assert (tmp_path / "l.label").read_bytes() == (kitti_seq / "labels" / "000002.label").read_bytes()
     for suffix in ("bin", "invalid", "occluded"):
-        src = kitti_seq / "voxels" / f"000005.{suffix}"
+        src = kitti_seq / "voxels" / f"000000.{suffix}"
         grid = sk.read_voxel_bits(src, SHAPE)
         sk.write_voxel_bits(tmp_path / f"v.{suffix}", grid)
         assert (tmp_path / f"v.{suffix}").read_bytes() == src.read_bytes()
@@ -76,8 +76,8 @@ def test_failed_write_leaves_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_sequence_reader_real(kitti_seq):
-    seq = SequenceReader(kitti_seq)
+def test_sequence_reader_real(full_kitti_seq):
+    seq = SequenceReader(full_kitti_seq)
     assert len(seq) == 10 and seq.voxel_frame_ids()[:2] == [0, 5]
     frames = list(seq)
     assert [f.index for f in frames] == list(range(10))

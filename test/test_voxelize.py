@@ -14,7 +14,8 @@ def iou(a: np.ndarray, b: np.ndarray) -> float:
 
 
 @pytest.mark.parametrize("frame", [0, 5])
-def test_reproduces_official_voxels_v10(kitti_seq, frame):
+def test_reproduces_official_voxels_v10(request, frame):
+    kitti_seq = request.getfixturevalue("kitti_seq" if frame == 0 else "full_kitti_seq")  # frame 5: ../shared
     scan = sk.read_scan(kitti_seq / "velodyne" / f"{frame:06d}.bin")
     ref = sk.read_voxel_bits(kitti_seq / "voxels" / f"{frame:06d}.bin", KITTI.grid)
     assert iou(vz.occupancy(scan, KITTI, "1.0"), ref) >= 0.99

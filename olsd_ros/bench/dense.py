@@ -29,7 +29,7 @@ from olsd_ros.latent.config import LatentConfig
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, latent_graphs, scene_counts, unet_graphs
 from olsd_ros.nn.conv3d import Conv3d
 from olsd_ros.nn.embedding import timestep_embedding
-from olsd_ros.vae.graphs import OctreeGraphs
+from olsd_ros.octree.graphs import OctreeGraphs
 
 if TYPE_CHECKING:
     from olsd_ros.pipeline import CompletionPipeline

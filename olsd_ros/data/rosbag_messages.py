@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from olsd_ros.data import pointcloud2 as pc2
-from olsd_ros.grid.cloud import ClassVoxels
+from olsd_ros.data.grid_cloud import ClassVoxels
 
 CLOUD_TYPE = "sensor_msgs/msg/PointCloud2"
 TF_TYPE = "tf2_msgs/msg/TFMessage"

@@ -17,7 +17,7 @@ import numpy as np
 
 from olsd_ros.data import rosbag_messages as rm
 from olsd_ros.data.atomic import atomic_dir, atomic_path
-from olsd_ros.grid.cloud import class_voxels, grid_cloud
+from olsd_ros.data.grid_cloud import class_voxels, grid_cloud
 from olsd_ros.spec import SceneSpec
 
 MAP_TOPIC = "/completion_node/completed_map"

@@ -18,8 +18,8 @@ import torch
 
 from olsd_ros.grid.carving import FREE, UNKNOWN
 from olsd_ros.latent.graphs import LATENT_DEPTH, find_rows, node_keys
+from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.octree.octree import occupancy_pyramid
-from olsd_ros.vae.graphs import OctreeGraphs
 from olsd_ros.vae.model import GraphVAE
 
 

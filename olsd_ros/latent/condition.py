@@ -15,11 +15,11 @@ import torch
 import torch.nn.functional as F
 
 from olsd_ros.latent.graphs import LATENT_DEPTH
+from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.spec import SceneSpec
 from olsd_ros.structure.condition import FEATURES as STRUCTURE_FEATURES
 from olsd_ros.structure.condition import scan_features
 from olsd_ros.taxonomy import IGNORE
-from olsd_ros.vae.graphs import OctreeGraphs
 
 
 def num_channels(num_classes: int) -> int:

@@ -25,9 +25,9 @@ from olsd_ros.grid import voxelize as vz
 from olsd_ros.latent.cache import CacheError, frame_path, read_index
 from olsd_ros.latent.condition import node_condition, scan_condition
 from olsd_ros.latent.graphs import graphs_to, latent_graphs, place_scenes
+from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec
-from olsd_ros.vae.graphs import OctreeGraphs
 
 
 @dataclass(frozen=True)

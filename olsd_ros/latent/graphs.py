@@ -15,8 +15,8 @@ import torch
 
 from olsd_ros.octree import morton
 from olsd_ros.octree.dual_graph import DualGraph
+from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.octree.octree import Octree
-from olsd_ros.vae.graphs import OctreeGraphs
 
 LATENT_DEPTH = 5
 

@@ -17,7 +17,7 @@ from olsd_ros.latent.condition import node_condition
 from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
 from olsd_ros.latent.unet import LatentUNet
-from olsd_ros.vae.graphs import OctreeGraphs
+from olsd_ros.octree.graphs import OctreeGraphs
 
 STAGE = "latent"
 

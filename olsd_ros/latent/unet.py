@@ -21,7 +21,7 @@ from torch import nn
 from olsd_ros.latent.graphs import LATENT_DEPTH, unet_graphs
 from olsd_ros.nn import GraphConv, GraphDownsample, GraphGroupNorm, GraphLinear, GraphUpsample, TimestepResBlock
 from olsd_ros.nn.embedding import timestep_embedding
-from olsd_ros.vae.graphs import OctreeGraphs, conv_args
+from olsd_ros.octree.graphs import OctreeGraphs, conv_args
 
 
 def _blocks(n: int, in_c: int, out_c: int, emb_dim: int, node_types: int, groups: int,

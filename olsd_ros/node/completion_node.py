@@ -36,8 +36,8 @@ from std_msgs.msg import Header
 from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 
+from olsd_ros.data.grid_cloud import grid_cloud
 from olsd_ros.errors import OlsdError
-from olsd_ros.grid.cloud import grid_cloud
 from olsd_ros.models_dir import (
     COMPLETION_CONDITIONING,
     COMPLETION_MASK_MODE,

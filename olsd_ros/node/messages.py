@@ -14,7 +14,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from olsd_ros.data import pointcloud2 as pc2
-from olsd_ros.grid.cloud import class_voxels
+from olsd_ros.data.grid_cloud import class_voxels
 from olsd_ros.node.stats import COMPLETED, FAILED, REJECTED, Snapshot
 from olsd_ros.spec import SceneSpec
 

@@ -32,8 +32,8 @@ from olsd_ros.nn import (
     scatter_patches,
 )
 from olsd_ros.nn.resample import GraphDownsample
+from olsd_ros.octree.graphs import OctreeGraphs, conv_args
 from olsd_ros.octree.octree import Octree
-from olsd_ros.vae.graphs import OctreeGraphs, conv_args
 
 DEPTH = 6
 

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import torch
 
-from olsd_ros.nn.resample import GraphResample
 from olsd_ros.octree.dual_graph import DualGraph, dual_graph
 from olsd_ros.octree.octree import Octree
+from olsd_ros.octree.resample import GraphResample
 from olsd_ros.octree.sampling import sampling_map
 
 

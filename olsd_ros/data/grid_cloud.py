@@ -1,7 +1,7 @@
 """Semantic grids as what the node publishes, without ROS: voxel-centre clouds and per-class voxel lists.
 
 A grid is uint8 [X, Y, Z] learning ids of a SceneSpec (0 = empty, 255 = occupied without a label, drawn grey).
-node/messages.py turns these into rclpy messages, data/rosbag_messages.py into rosbags ones.
+node/messages.py turns these into rclpy messages, rosbag_messages.py into rosbags ones.
 """
 
 from __future__ import annotations
