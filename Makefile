@@ -9,7 +9,7 @@ ROS_WHEELS := ros-jazzy-rclpy ros-jazzy-sensor-msgs ros-jazzy-visualization-msgs
 DEMO_OUT ?= demo_out
 export FASTRTPS_DEFAULT_PROFILES_FILE := $(CURDIR)/launch_configs/fastdds_large_data.xml
 
-.PHONY: venv test demo lint clean
+.PHONY: venv test test-all demo lint clean
 
 venv: $(STAMP)
 
@@ -22,6 +22,10 @@ $(STAMP): setup.py package.xml Makefile
 	touch $(STAMP)
 
 test: venv
+	$(BIN)/ruff check olsd_ros test scripts setup.py
+	$(BIN)/python -m pytest -q -m "not slow" test
+
+test-all: venv
 	$(BIN)/ruff check olsd_ros test scripts setup.py
 	$(BIN)/python -m pytest -q test
 

@@ -16,6 +16,8 @@ from olsd_ros.bench.run import benchmark
 from olsd_ros.errors import OutputExistsError
 from olsd_ros.synth.writer import SynthOptions, synthesize
 
+pytestmark = pytest.mark.slow  # training and benchmarking: `make test-all`
+
 
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory, tiny_models) -> tuple[Path, Path]:

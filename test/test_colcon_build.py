@@ -6,6 +6,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+pytestmark = pytest.mark.slow  # colcon: `make test-all`
+
 REPO = Path(__file__).resolve().parents[1]
 SKIP = shutil.ignore_patterns(".venv", "build", "install", "log", "*.egg-info", "__pycache__", ".git",
                               "demo_out", "runs", ".pytest_cache", ".ruff_cache", ".hypothesis")

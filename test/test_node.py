@@ -32,6 +32,8 @@ from olsd_ros.node.worker import LatestQueue, Worker
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 
+pytestmark = pytest.mark.slow  # DDS: `make test-all`
+
 REPO = Path(__file__).resolve().parents[1]
 
 DOMAIN_ID = 1 + os.getpid() % 100

@@ -24,6 +24,8 @@ from olsd_ros.node.scan_input import Rejected, output_frame, prepare
 from olsd_ros.node.stats import LogThrottle
 from olsd_ros.spec import get_spec
 
+pytestmark = pytest.mark.slow  # DDS: `make test-all`
+
 DOMAIN_ID = 202 + os.getpid() % 3  # test_node 1..100, test_node_process 101..201, test_replay 205..229, soak 230..
 KITTI = get_spec("kitti")
 DIAG_NAME = "completion_node: semantic completion"

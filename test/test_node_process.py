@@ -23,6 +23,8 @@ from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.spec import get_spec
 
+pytestmark = pytest.mark.slow  # DDS: `make test-all`
+
 REPO = Path(__file__).resolve().parents[1]
 PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
 DOMAIN_ID = 101 + os.getpid() % 100

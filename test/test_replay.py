@@ -20,6 +20,8 @@ from olsd_ros.data.bags import read_clouds, write_kitti_bag
 from olsd_ros.errors import DataFormatError
 from olsd_ros.replay import ReplayOptions, replay
 
+pytestmark = pytest.mark.slow  # DDS: `make test-all`
+
 DOMAIN_ID = 205 + os.getpid() % 25  # its own domains: test_node(_process) use 1..201
 HAS_TF2 = importlib.util.find_spec("tf2_msgs") is not None
 

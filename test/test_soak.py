@@ -13,6 +13,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
 import soak  # noqa: E402
 
+pytestmark = pytest.mark.slow  # DDS: `make test-all`
+
 DOMAIN_ID = 230 + os.getpid() % 2  # test_node 1..100, test_node_process 101..201, hostile 202..204, replay 205..229
 COUNT, RATE_HZ, WARMUP = 100, 10.0, 30
 DRAIN_S = 30.0

@@ -15,6 +15,8 @@ from olsd_ros.train.config import load_config
 from olsd_ros.train.sampler import VirtualIndexSampler
 from olsd_ros.train.trainer import Trainer
 
+pytestmark = pytest.mark.slow  # training: `make test-all`
+
 HERE = Path(__file__).resolve().parent
 
 
