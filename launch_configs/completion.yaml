@@ -9,7 +9,7 @@ completion_node:
     structure_steps: 3         # 1..1000 diffusion steps of the structure stage
     latent_steps: 3            # 1..1000 diffusion steps of the latent (semantics) stage
     mask_mode: tristate        # tristate (hits and ray-carved free space) or occupied (hits only)
-    conditioning: auto         # structure stage: learned (scan-conditioned model), blend, both; auto = learned if able
+    conditioning: auto         # both stages: learned (scan-conditioned models), blend, both; auto = measured default
     guidance: 1.0              # 0..20 classifier-free guidance scale of a learned conditioning (1 = none)
     segment: true              # no label field: label hit voxels with the model dir's segment/ front end
     use_labels: true           # use the cloud's integer `label` field (raw taxonomy ids) when it has one

@@ -48,8 +48,9 @@ def test_rows_tables_and_pictures(first_run):
     out, bench = first_run
     rows = bench["rows"]["kitti"]
     assert list(rows) == ["olsd fast", "olsd fast, blend", "olsd fast, both", "olsd fast, guidance 2",
-                          "olsd fast, min-seen 0.5", "olsd fast, no front end", "olsd slow",
-                          "olsd fast, hits only", "scan alone", "oracle labels: olsd fast+labels",
+                          "olsd fast, both, min-seen 0.5", "olsd fast, no front end", "olsd slow",
+                          "olsd fast, hits only", "scan alone", "oracle structure: olsd fast",
+                          "oracle labels: olsd fast+labels",
                           "oracle labels: scan+labels", "oracle structure: olsd fast+labels",
                           "oracle structure: scan+labels", "steps 1", "steps 3"]
     assert any("lmscnet baseline is skipped" in n for n in bench["notes"])  # no lmscnet/ in the tiny models
@@ -65,6 +66,7 @@ def test_rows_tables_and_pictures(first_run):
     assert rows["scan alone"]["observed"]["iou"] > rows["scan alone"]["unobserved"]["iou"]
     assert "structure" in rows["oracle labels: olsd fast+labels"]["stages_ms"]
     assert "structure" not in rows["oracle structure: olsd fast+labels"]["stages_ms"]
+    assert "structure" not in rows["oracle structure: olsd fast"]["stages_ms"]
     md = (out / "bench.md").read_text()
     assert "| olsd slow | 2 (0) |" in md and "Per-class IoU %" in md and "| kitti | latent |" in md
     assert "unobserved IoU / mIoU %" in md

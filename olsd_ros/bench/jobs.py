@@ -62,7 +62,11 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
         rows[f"olsd {cfg.default}, blend"] = (*_olsd(scene, default, "--conditioning", "blend"), *seed)
         rows[f"olsd {cfg.default}, both"] = (*_olsd(scene, default, "--conditioning", "both"), *seed)
         rows[f"olsd {cfg.default}, guidance 2"] = (*_olsd(scene, default, "--guidance", "2"), *seed)
-    rows[f"olsd {cfg.default}, min-seen 0.5"] = (*_olsd(scene, default, "--min-seen", "0.5"), *seed)
+    if _conditional(scene):  # min-seen acts on the latent blending only (both; blend alone when stage 2 is not)
+        rows[f"olsd {cfg.default}, both, min-seen 0.5"] = (*_olsd(scene, default, "--conditioning", "both",
+                                                                 "--min-seen", "0.5"), *seed)
+    else:
+        rows[f"olsd {cfg.default}, min-seen 0.5"] = (*_olsd(scene, default, "--min-seen", "0.5"), *seed)
     if (Path(scene.models) / "segment" / "config.yaml").is_file():
         rows[f"olsd {cfg.default}, no front end"] = (*_olsd(scene, default, "--no-segment"), *seed)
     rows[f"olsd {cfg.quality}"] = (*_olsd(scene, quality), *seed)
@@ -70,6 +74,7 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
     rows["scan alone"] = ("--method", "scan", "--preset", scene.name)
     if with_lmscnet:
         rows["lmscnet"] = ("--method", "lmscnet", "--model", scene.lmscnet)
+    rows[f"oracle structure: olsd {cfg.default}"] = (*_olsd(scene, default, "--structure", "truth"), *seed)
     rows.update({
         f"oracle labels: olsd {cfg.default}+labels": (*_olsd(scene, default, "--use-labels"), *seed),
         "oracle labels: scan+labels": ("--method", "scan", "--preset", scene.name, "--use-labels"),

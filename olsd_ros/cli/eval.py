@@ -65,12 +65,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def add_conditioning_args(p: argparse.ArgumentParser) -> None:
     """--conditioning, --guidance, --no-segment (shared by `olsd eval` and `olsd complete`)."""
     p.add_argument("--conditioning", choices=CONDITIONING_MODES, default=COMPLETION_CONDITIONING,
-                   help="stage 1: learned (scan-conditioned model), blend (training-free blending), both; "
-                   "auto (default): learned when the structure model is scan-conditioned, else blend")
+                   help="both stages: learned (scan-conditioned models), blend (training-free blending), both; "
+                   "auto (default): each stage's measured default where its model is scan-conditioned, else blend")
     p.add_argument("--guidance", type=float, default=1.0, help="classifier-free guidance scale of a learned "
                    "conditioning (1: none)")
-    p.add_argument("--min-seen", type=float, default=COMPLETION_MIN_SEEN, help="stage 2 pins a cell's latent to "
-                   "its encoded hits only when the scan saw this share of its voxels (default "
+    p.add_argument("--min-seen", type=float, default=COMPLETION_MIN_SEEN, help="stage 2 blending pins a cell's "
+                   "latent to its encoded hits only when the scan saw this share of its voxels (default "
                    f"{COMPLETION_MIN_SEEN}; 0: every non-empty cell)")
     p.add_argument("--no-segment", action="store_true", help="olsd without scan labels: do not label the hit "
                    "voxels with the model dir's segmentation front end (segment/)")

@@ -57,9 +57,9 @@ PARAMS: tuple[ParamSpec, ...] = (
               low=1, high=MAX_STEPS),
     ParamSpec("mask_mode", COMPLETION_MASK_MODE, "what the observation pins: occupied voxels only, or occupied + "
               "ray-carved free space (tristate)", choices=MASK_MODES),
-    ParamSpec("conditioning", COMPLETION_CONDITIONING, "how the structure stage uses the scan: learned (a "
-              "scan-conditioned model), blend (training-free blending of the known cells), both; auto = learned "
-              "when the structure model is scan-conditioned, else blend", choices=CONDITIONING_MODES),
+    ParamSpec("conditioning", COMPLETION_CONDITIONING, "how both stages use the scan: learned (scan-conditioned "
+              "models), blend (training-free blending of the known cells / latents), both; auto = each stage's "
+              "measured default where its model is scan-conditioned, else blend", choices=CONDITIONING_MODES),
     ParamSpec("guidance", 1.0, "classifier-free guidance scale of a learned conditioning (1 = none; > 1 costs a "
               "second network call per step)", low=0.0, high=20.0),
     ParamSpec("segment", True, "without a label field: label the hit voxels with the model dir's segmentation "
