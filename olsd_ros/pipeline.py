@@ -272,6 +272,8 @@ class CompletionPipeline:
         mode = self.conditioning(conditioning)
         if conditioning == "auto" and mode == "blend":
             notes.append("structure model not scan-conditioned: stage 1 blends the scan's coarse cells")
+        if conditioning != "blend" and not self.latent.conditional:
+            notes.append("latent model not scan-conditioned: stage 2 blends the latents of the labeled hits")
         timer = _Timer(self.device)
         with timer("voxelize"):
             pts, labels = self._points(points, labels, max_range, notes)

@@ -141,7 +141,9 @@ def test_old_model_dir_blends_and_refuses_learned_conditioning(tiny_models):
     assert old.conditioning("auto") == "blend" and old.segmenter is None
     points, _ = random_scan(3, 200, labeled=False)
     result = old.complete(points, None, 2, 2)
-    assert any("not scan-conditioned" in n for n in result.notes)
+    assert any("structure model not scan-conditioned" in n for n in result.notes)
+    assert any("latent model not scan-conditioned" in n for n in result.notes)
+    assert old.latent_conditioning("learned") == "blend"
     assert_observed(result.grid, points, None)
     with pytest.raises(OlsdError, match="scan-conditioned structure model"):
         old.complete(points, None, 2, 2, conditioning="learned")
