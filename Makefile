@@ -22,18 +22,18 @@ $(STAMP): setup.py package.xml Makefile
 	touch $(STAMP)
 
 test: venv
-	$(BIN)/ruff check olsd_ros test scripts setup.py
+	$(BIN)/ruff check olsd_ros test setup.py
 	$(BIN)/python -m pytest -q -m "not slow" test
 
 test-all: venv
-	$(BIN)/ruff check olsd_ros test scripts setup.py
+	$(BIN)/ruff check olsd_ros test setup.py
 	$(BIN)/python -m pytest -q test
 
 demo: venv
-	$(BIN)/python scripts/demo.py --out $(DEMO_OUT)
+	$(BIN)/olsd demo --out $(DEMO_OUT)
 
 lint: venv
-	$(BIN)/ruff check olsd_ros test scripts setup.py
+	$(BIN)/ruff check olsd_ros test setup.py
 
 clean:
 	rm -rf $(VENV) build install log $(DEMO_OUT)

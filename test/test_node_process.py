@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -21,12 +20,13 @@ from test_colcon_build import SKIP
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
+from olsd_ros.node.process import large_data_profile, node_command, node_process
 from olsd_ros.spec import get_spec
 
 pytestmark = pytest.mark.slow  # DDS: `make test-all`
 
 REPO = Path(__file__).resolve().parents[1]
-PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
+PROFILE = large_data_profile()
 DOMAIN_ID = 101 + os.getpid() % 100
 KITTI = get_spec("kitti")
 STAMP = (1234, 5678)
@@ -66,26 +66,14 @@ def scan_msg(kitti_seq) -> Any:
 
 
 @contextmanager
-def node_process(cmd: list[str], models: Path, domain: int, log: Path,
+def running_node(executable: list[str], models: Path, domain: int, log: Path,
                  env: dict[str, str] | None = None) -> Iterator[subprocess.Popen]:
-    """Run the node `cmd` with `models`, 2 + 2 steps, on `domain`; yields the process; SIGINT on exit, exit 0."""
-    args = ["--ros-args", "-r", "cloud_in:=/velodyne_points", "-p", f"model_dir:={models}",
-            "-p", "structure_steps:=2", "-p", "latent_steps:=2"]
-    env = {**os.environ, **(env or {}), "ROS_DOMAIN_ID": str(domain), "FASTRTPS_DEFAULT_PROFILES_FILE": str(PROFILE),
-           "OMP_NUM_THREADS": "1", "PYTHONUNBUFFERED": "1"}
-    with open(log, "w") as out:
-        proc = subprocess.Popen(cmd + args, env=env, stdout=out, stderr=subprocess.STDOUT, cwd=log.parent)
-    try:
+    """The node `executable` with `models`, 2 + 2 steps, on `domain` (olsd_ros.node.process); exit code 0 after
+    SIGINT."""
+    command = node_command(models, "/velodyne_points", {"structure_steps": 2, "latent_steps": 2}, executable)
+    with node_process(command, domain, log, {"OMP_NUM_THREADS": "1", **(env or {})}, cwd=log.parent) as proc:
         yield proc
-    finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGINT)
-        try:
-            code = proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            code = proc.wait()
-    assert code == 0, f"node exit code {code}:\n{log.read_text()[-3000:]}"
+    assert proc.returncode == 0, f"node exit code {proc.returncode}:\n{log.read_text()[-3000:]}"
 
 
 class Probe:
@@ -169,7 +157,7 @@ def check_completed_map(cloud: Any) -> np.ndarray:
 def test_node_process_completes_a_real_scan(models, scan_msg, tmp_path):
     cmd = [sys.executable, "-m", "olsd_ros.node.completion_node"]
     log = tmp_path / "node.log"
-    with node_process(cmd, models, DOMAIN_ID, log) as proc, \
+    with running_node(cmd, models, DOMAIN_ID, log) as proc, \
             probe(DOMAIN_ID, proc, log) as p:
         labels = check_completed_map(p.send_until_answered(scan_msg))
         assert p.spin_until(lambda: any(m.markers[1:] for m in p.markers), 20), "no semantic_markers"
@@ -197,5 +185,5 @@ def test_colcon_installed_node_serves(models, scan_msg, tmp_path):
     site = next((prefix / "lib").glob("python3*/site-packages"))
     cmd = [str(prefix / "lib" / "olsd_ros" / "completion_node")]
     domain, log = DOMAIN_ID + 1, tmp_path / "node.log"
-    with node_process(cmd, models, domain, log, {"PYTHONPATH": str(site)}) as proc, probe(domain, proc, log) as p:
+    with running_node(cmd, models, domain, log, {"PYTHONPATH": str(site)}) as proc, probe(domain, proc, log) as p:
         check_completed_map(p.send_until_answered(scan_msg))

@@ -1,17 +1,16 @@
-"""A short soak (scripts/soak.py): real scans at 10 Hz over DDS into a `completion_node` process with tiny models;
-the node keeps answering, counts its drops, and its memory stays flat after warm-up."""
+"""A short soak (`olsd soak`, olsd_ros/node/soak.py): real scans at 10 Hz over DDS into a `completion_node` process
+with tiny models; the node keeps answering, counts its drops, and its memory stays flat after warm-up."""
 
 from __future__ import annotations
 
 import math
 import os
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
-import soak  # noqa: E402
+from olsd_ros.node import soak
+from olsd_ros.node.process import large_data_profile
 
 pytestmark = pytest.mark.slow  # DDS: `make test-all`
 
@@ -35,7 +34,7 @@ def models(tiny_models) -> Path:
 
 
 def test_short_soak_keeps_serving_with_flat_memory(models, tmp_path, monkeypatch):
-    monkeypatch.setenv("FASTRTPS_DEFAULT_PROFILES_FILE", str(soak.PROFILE))
+    monkeypatch.setenv("FASTRTPS_DEFAULT_PROFILES_FILE", str(large_data_profile()))
     cfg = soak.Config(models, count=COUNT, rate_hz=RATE_HZ, steps=2, warmup=WARMUP, sample_s=1.0, drain_s=DRAIN_S,
                       domain=DOMAIN_ID, log=tmp_path / "node.log", progress=False, node_env=MMAP_THRESHOLD)
     measured = soak.run(cfg)

@@ -13,7 +13,7 @@ import sys
 from olsd_ros.errors import OlsdError
 
 SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "structure", "completion", "eval", "replay",
-               "bench")
+               "bench", "demo", "soak")
 
 
 def build_parser() -> argparse.ArgumentParser:

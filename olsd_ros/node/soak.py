@@ -1,14 +1,15 @@
-"""Soak test of `completion_node`: N real scans replayed at R Hz over DDS into the node, which this script starts as
-its own process; prints the node's RSS over time, its growth after warm-up, end-to-end latency percentiles and drops.
+"""`olsd soak`: N real scans replayed at R Hz over DDS into `completion_node`, started as its own process; prints the
+node's RSS over time, its growth after warm-up, end-to-end latency percentiles and drops.
 
-    python scripts/soak.py --count 1000 --rate 10 --out soak.json        # the shipped models/kitti
-    python scripts/soak.py --tiny --count 1000 --rate 10 --out soak.json # tiny models (test/tiny_models.py)
+    olsd soak --count 1000 --rate 10 --out soak.json                  # the shipped models/kitti
+    olsd soak --model DIR --seq SEQ --count 1000 --rate 10            # other models, another sequence
 
-Scans are the SemanticKITTI sample in ../shared (looped), published best effort as a driver would, each with its
-own stamp; an answer is the ~/completed_map with that stamp. A scan the node is still busy with when the next
-arrives is dropped by its queue (counted in /diagnostics as "queue drops"): at 10 Hz most scans are dropped when a
-completion takes longer than 100 ms. Ctrl-C stops the replay and still reports what was measured.
-The node runs in its own session (Ctrl-C reaches only this script) and is stopped with SIGINT at the end.
+Scans are a SemanticKITTI sequence (default: the real sample in test/data of a source checkout; looped), published
+best effort as a driver would, each with its own stamp; an answer is the ~/completed_map with that stamp. A scan the
+node is still busy with when the next arrives is dropped by its queue (counted in /diagnostics as "queue drops"): at
+10 Hz most scans are dropped when a completion takes longer than 100 ms. Ctrl-C stops the replay and still reports
+what was measured.
+The node runs in its own session (Ctrl-C reaches only this process) and is stopped with SIGINT at the end.
 """
 
 from __future__ import annotations
@@ -19,10 +20,7 @@ import math
 import os
 import signal
 import subprocess
-import sys
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,16 +29,15 @@ import numpy as np
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
-from olsd_ros.models_dir import COMPLETION_STEPS, default_model_dir
+from olsd_ros.errors import OlsdError
+from olsd_ros.models_dir import default_model_dir
+from olsd_ros.node.process import large_data_profile, node_command, node_process
 
-REPO = Path(__file__).resolve().parents[1]
-PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
-SEQ = REPO.parent / "shared" / "data" / "semantickitti_mini" / "sequences" / "00"
+SEQ = Path(__file__).resolve().parents[2] / "test" / "data" / "semantickitti_mini" / "sequences" / "00"
 DOMAIN_ID = 232  # the tests use 1..231; Fast DDS default ports allow at most 232
 CLOUD_TOPIC = "/velodyne_points"
 ANSWER_TOPIC = "/completion_node/completed_map"
 DIAG_NAME = "completion_node: semantic completion"
-STOP_TIMEOUT_S = 20.0
 NODE_COUNTERS = ("scans received", "scans processed", "queue drops", "rejected", "pipeline errors",
                  "total median ms", "end_to_end median ms")
 
@@ -119,28 +116,6 @@ def load_scans(seq: Path) -> list[pc2.PointCloud]:
     if not clouds:
         raise SystemExit(f"no scans in {seq / 'velodyne'}")
     return clouds
-
-
-@contextmanager
-def node_process(cfg: Config) -> Iterator[subprocess.Popen]:
-    """`completion_node` on `cfg.domain` with `cfg.model_dir`, in its own session; SIGINT when done."""
-    args = ["--ros-args", "-r", f"cloud_in:={CLOUD_TOPIC}", "-p", f"model_dir:={cfg.model_dir}",
-            "-p", f"structure_steps:={cfg.steps}", "-p", f"latent_steps:={cfg.steps}"]
-    env = {**os.environ, **cfg.node_env, "ROS_DOMAIN_ID": str(cfg.domain),
-           "FASTRTPS_DEFAULT_PROFILES_FILE": str(PROFILE), "PYTHONUNBUFFERED": "1"}
-    with open(cfg.log, "w") as out:
-        proc = subprocess.Popen([sys.executable, "-m", "olsd_ros.node.completion_node", *args], env=env,
-                                stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        yield proc
-    finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(timeout=STOP_TIMEOUT_S)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
 
 
 class Replayer:
@@ -247,7 +222,8 @@ def run(cfg: Config) -> Measured:
     """Start the node, replay, stop it; what was measured (also after Ctrl-C). The caller sets the Fast DDS
     profile for this process (`main` does)."""
     measured = Measured()
-    with node_process(cfg) as proc:
+    params = {"structure_steps": cfg.steps, "latent_steps": cfg.steps}
+    with node_process(node_command(cfg.model_dir, CLOUD_TOPIC, params), cfg.domain, cfg.log, cfg.node_env) as proc:
         rep = Replayer(cfg.domain)
         try:
             replay(cfg, proc, rep, measured)
@@ -301,48 +277,17 @@ def print_report(measured: Measured, stats: dict[str, Any], warmup: int) -> None
     print(f"node exit code {stats['node_exit']}")
 
 
-def tiny_models(folder: Path) -> Path:
-    """Tiny models trained on toy scenes (the test fixture), built once into `folder`."""
-    if not (folder / "models" / "latent" / "config.yaml").is_file():
-        sys.path.insert(0, str(REPO / "test"))
-        from tiny_models import tiny_model_dir
-
-        folder.mkdir(parents=True, exist_ok=True)
-        tiny_model_dir(folder)
-    return folder / "models"
-
-
-def parse_args(argv: list[str] | None) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--model", type=Path, help="model dir (default: the shipped models/kitti)")
-    parser.add_argument("--tiny", action="store_true", help="use tiny models trained on toy scenes (in --tiny-dir)")
-    parser.add_argument("--tiny-dir", type=Path, default=Path("/tmp/olsd_soak_tiny"))
-    parser.add_argument("--count", type=int, default=1000, help="scans to replay (the sequence loops)")
-    parser.add_argument("--rate", type=float, default=10.0, help="scans per second")
-    parser.add_argument("--steps", type=int, default=COMPLETION_STEPS, help="structure and latent diffusion steps "
-                        "of the node (default: the node's)")
-    parser.add_argument("--warmup", type=int, default=100, help="scans before the RSS baseline")
-    parser.add_argument("--sample", type=float, default=5.0, help="seconds between RSS samples")
-    parser.add_argument("--domain", type=int, default=DOMAIN_ID)
-    parser.add_argument("--seq", type=Path, default=SEQ, help="SemanticKITTI sequence folder")
-    parser.add_argument("--log", type=Path, default=Path("soak_node.log"), help="the node's output")
-    parser.add_argument("--mmap-threshold", type=int, default=0,
-                        help="run the node with glibc's MALLOC_MMAP_THRESHOLD_ fixed at this many bytes, so freed "
-                             "large buffers go back to the OS (0: glibc's dynamic threshold, which lets the RSS "
-                             "floor ratchet up over the first completions before it plateaus)")
-    parser.add_argument("--out", type=Path, help="write the JSON report here")
-    parser.add_argument("--no-progress", action="store_true")
-    return parser.parse_args(argv)
-
-
-def main(argv: list[str] | None = None) -> int:
+def main(args: argparse.Namespace) -> int:
+    """`olsd soak`: 0 when the node exited 0 at the end."""
     signal.signal(signal.SIGINT, signal.default_int_handler)  # Ctrl-C works even if the parent ignored SIGINT
-    os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(PROFILE)  # large scans: SHM segments of 32 MB
-    args = parse_args(argv)
-    model_dir = tiny_models(args.tiny_dir) if args.tiny else (args.model or default_model_dir("kitti"))
+    os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(large_data_profile())  # large scans: SHM segments of 32 MB
+    seq, domain = args.seq or SEQ, args.domain if args.domain is not None else DOMAIN_ID
+    if not seq.is_dir():
+        raise OlsdError(f"--seq {seq}: no such sequence folder; pass a SemanticKITTI sequence (velodyne/*.bin)")
+    model_dir = args.model or default_model_dir("kitti")
     node_env = {"MALLOC_MMAP_THRESHOLD_": str(args.mmap_threshold)} if args.mmap_threshold else {}
-    cfg = Config(model_dir, args.count, args.rate, args.steps, args.warmup, args.sample, domain=args.domain,
-                 seq=args.seq, log=args.log, progress=not args.no_progress, node_env=node_env)
+    cfg = Config(model_dir, args.count, args.rate, args.steps, args.warmup, args.sample, domain=domain,
+                 seq=seq, log=args.log, progress=not args.no_progress, node_env=node_env)
     measured = run(cfg)
     stats = summary(measured, cfg.warmup)
     print_report(measured, stats, cfg.warmup)
@@ -352,7 +297,3 @@ def main(argv: list[str] | None = None) -> int:
         args.out.write_text(json.dumps(report, indent=2))
         print(f"report written to {args.out}")
     return 0 if measured.node_exit == 0 else 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,4 +1,4 @@
-"""`make demo`: online semantic scene completion end to end, with the node as its own process over real DDS.
+"""`olsd demo` (`make demo`): online semantic scene completion end to end, the node as its own process over DDS.
 
 1 synthesize a short KITTI-like sequence with ground truth -> 2 write it as a ROS 2 bag (mcap; x, y, z,
 intensity as a LiDAR driver gives, no label field unless --with-labels) -> 3 start `completion_node` as a
@@ -8,8 +8,8 @@ results bag (mcap) and score every answered frame with ground truth (official SS
 6 bird's-eye pictures (input | prediction | truth) -> stop the node with SIGINT and check it exits 0.
 
 The models are the shipped models/kitti unless `--model DIR`. Large clouds need the Fast DDS profile
-launch_configs/fastdds_large_data.xml: the demo sets it for itself and the node (without it, most 2 MB scans
-are lost).
+launch_configs/fastdds_large_data.xml: the demo sets it for itself and the node (node/process.py; without it,
+most 2 MB scans are lost).
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ import argparse
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -38,18 +37,16 @@ from olsd_ros.eval import results
 from olsd_ros.eval.harness import scored_grid
 from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.sources import Truth, label_truth
-from olsd_ros.models_dir import COMPLETION_STEPS, check_model_dir, default_model_dir
+from olsd_ros.models_dir import check_model_dir, default_model_dir
+from olsd_ros.node.process import large_data_profile, node_command, node_process
 from olsd_ros.spec import KITTI
 from olsd_ros.synth.writer import SynthOptions, synthesize
 from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev
 
-REPO = Path(__file__).resolve().parents[1]
-PROFILE = REPO / "launch_configs" / "fastdds_large_data.xml"
 DOMAIN_ID = 150 + os.getpid() % 80
 CLOUD_TOPIC = "/velodyne_points"
 RESEND_S = 3.0
 """Re-send a scan after this long while the node's /diagnostics show it has not received it."""
-STOP_TIMEOUT_S = 20.0
 
 
 @dataclass
@@ -59,23 +56,6 @@ class Answer:
     sends: int
     latency_ms: float | None = None
     cloud: bytes | None = None
-
-
-def parse_args() -> argparse.Namespace:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("demo_out"), help="output folder (replaced)")
-    parser.add_argument("--model", type=Path, default=None, help="model dir (vae/, structure/, latent/); "
-                        "default: the shipped models/kitti")
-    parser.add_argument("--frames", type=int, default=8, help="frames to synthesize and replay")
-    parser.add_argument("--gt-every", type=int, default=2, help="a ground-truth frame every n frames")
-    parser.add_argument("--steps", type=int, default=COMPLETION_STEPS, help="diffusion steps of each stage "
-                        "(default: the node's)")
-    parser.add_argument("--seed", type=int, default=7, help="seed of the synthetic scene")
-    parser.add_argument("--with-labels", action="store_true", help="oracle: write the dataset's point labels into "
-                        "the bag as a `label` field, which the node then uses (real drivers give none)")
-    parser.add_argument("--startup-timeout", type=float, default=180.0, help="s for the node to come up")
-    parser.add_argument("--timeout", type=float, default=300.0, help="s to wait for each scan's answer")
-    return parser.parse_args()
 
 
 def model_dir_of(arg: Path | None) -> Path:
@@ -97,21 +77,8 @@ def make_data(out: Path, frames: int, gt_every: int, seed: int, with_labels: boo
     return seq, write_kitti_bag(seq, out / "bag", storage="mcap", with_labels=with_labels, progress=False)
 
 
-def node_env() -> dict[str, str]:
-    """This environment with the demo's DDS domain and the large-data profile (torch threads: its default, all
-    cores, as the node runs on a robot, unless OMP_NUM_THREADS is set)."""
-    return {**os.environ, "ROS_DOMAIN_ID": str(DOMAIN_ID),
-            "FASTRTPS_DEFAULT_PROFILES_FILE": str(PROFILE), "PYTHONUNBUFFERED": "1"}
-
-
-def start_node(model: Path, args: argparse.Namespace, log: Path) -> subprocess.Popen:
-    """`completion_node` as its own process, remapped to the bag's topic, logging to `log`."""
-    cmd = [sys.executable, "-m", "olsd_ros.node.completion_node", "--ros-args", "-r", f"cloud_in:={CLOUD_TOPIC}",
-           "-p", f"model_dir:={model}", "-p", f"structure_steps:={args.steps}", "-p", f"latent_steps:={args.steps}",
-           "-p", f"use_labels:={str(args.with_labels).lower()}"]
-    print(f"3/6 starting completion_node (ROS_DOMAIN_ID {DOMAIN_ID}, models {model}, log {log}) ...", flush=True)
-    with open(log, "w") as f:
-        return subprocess.Popen(cmd, env=node_env(), stdout=f, stderr=subprocess.STDOUT, cwd=REPO)
+def node_params(args: argparse.Namespace) -> dict[str, Any]:
+    return {"structure_steps": args.steps, "latent_steps": args.steps, "use_labels": args.with_labels}
 
 
 class Feeder:
@@ -257,18 +224,6 @@ def save_picture(path: Path, cloud: CloudFrame, grid: np.ndarray, truth: Truth |
     save_panels(path, panels, tax, KITTI, legend)
 
 
-def stop_node(proc: subprocess.Popen) -> int:
-    """SIGINT, then wait (kill after STOP_TIMEOUT_S); the exit code (-9 if it had to be killed)."""
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-    try:
-        return proc.wait(timeout=STOP_TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
-        return -9
-
-
 def fmt(value: float | None) -> str:
     return "   -" if value is None else f"{100 * value:5.1f}"
 
@@ -323,22 +278,22 @@ def run(args: argparse.Namespace, model: Path) -> int:
     out = args.out.resolve()
     seq, bag = make_data(out, args.frames, args.gt_every, args.seed, args.with_labels)
     clouds, reader = list(read_clouds(bag)), SequenceReader(seq, KITTI.grid)
-    proc = start_node(model, args, out / "node.log")
-    feeder = None
-    try:
+    log = out / "node.log"
+    print(f"3/6 starting completion_node (ROS_DOMAIN_ID {DOMAIN_ID}, models {model}, log {log}) ...", flush=True)
+    with node_process(node_command(model, CLOUD_TOPIC, node_params(args)), DOMAIN_ID, log) as proc:
         feeder = Feeder(proc)
-        feeder.wait_for_node(args.startup_timeout)
-        print(f"4/6 replaying {len(clouds)} scans over DDS, one at a time ...", flush=True)
-        rows, total, answered = replay(feeder, clouds, reader, out, args.timeout)
-        feeder.spin_until(lambda: False, 1.5)  # the last markers and diagnostics
-        print("5/6 writing the results bag ...", flush=True)
-        results_bag = write_results_bag(out, answered, feeder.markers)
-        print("6/6 summary")
-        summary = summarize(rows, total, feeder.diagnostics, args.with_labels)
-    finally:
-        if feeder is not None:
+        try:
+            feeder.wait_for_node(args.startup_timeout)
+            print(f"4/6 replaying {len(clouds)} scans over DDS, one at a time ...", flush=True)
+            rows, total, answered = replay(feeder, clouds, reader, out, args.timeout)
+            feeder.spin_until(lambda: False, 1.5)  # the last markers and diagnostics
+            print("5/6 writing the results bag ...", flush=True)
+            results_bag = write_results_bag(out, answered, feeder.markers)
+            print("6/6 summary")
+            summary = summarize(rows, total, feeder.diagnostics, args.with_labels)
+        finally:
             feeder.close()
-        code = stop_node(proc)
+    code = proc.returncode
     summary["node_exit_code"] = code
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     print(f"    completion_node stopped with SIGINT: exit code {code}")
@@ -348,9 +303,9 @@ def run(args: argparse.Namespace, model: Path) -> int:
     return 0 if code == 0 and summary["unanswered"] == 0 else 1
 
 
-def main() -> int:
-    args = parse_args()
-    os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(PROFILE)  # before this process's first DDS participant
+def main(args: argparse.Namespace) -> int:
+    """`olsd demo`: 0 when every scan was answered and the node exited 0 on SIGINT."""
+    os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(large_data_profile())  # before our first DDS participant
     model = model_dir_of(args.model)
     if args.out.exists():
         shutil.rmtree(args.out)
@@ -363,7 +318,3 @@ def main() -> int:
         return 1
     print(f"done in {time.monotonic() - start:.0f} s")
     return code
-
-
-if __name__ == "__main__":
-    sys.exit(main())
