@@ -228,3 +228,26 @@ def test_masked_sampler_is_deterministic_for_a_seed():
                              generator=torch.Generator().manual_seed(seed))
 
     assert torch.equal(run(3), run(3)) and not torch.equal(run(3), run(4))
+
+
+def test_sampler_object_equals_the_functions():
+    from olsd_ros.diffusion import NoiseSchedule, Sampler, masked_sample, sample
+
+    schedule = NoiseSchedule(1000, "cosine")
+    sampler = Sampler(schedule, "sample", "ddim", 0.0, "trailing", 1.0)
+
+    def model_fn(x, t):
+        return torch.tanh(x * 0.5 + t / 1000.0)
+
+    a = sampler.sample(model_fn, (2, 3, 4), 5, torch.Generator().manual_seed(3))
+    b = sample(model_fn, (2, 3, 4), schedule, 5, "sample", "ddim", 0.0, "trailing", 1.0,
+               torch.Generator().manual_seed(3))
+    torch.testing.assert_close(a, b)
+    ref, mask = torch.ones(2, 3, 4), (torch.arange(4) < 2).float().expand(2, 3, 4)
+    c = sampler.masked(model_fn, ref, mask, 5, generator=torch.Generator().manual_seed(3))
+    d = masked_sample(model_fn, ref, mask, schedule, 5, "sample", "ddim", 0.0, "trailing", 1.0,
+                      generator=torch.Generator().manual_seed(3))
+    torch.testing.assert_close(c, d)
+    assert (c[..., :2] == 1).all() and not torch.equal(a, c)
+    with pytest.raises(ValueError):
+        Sampler(schedule, "score")

@@ -7,10 +7,12 @@ from olsd_ros.diffusion.ddim import ddim_step, ddim_timesteps
 from olsd_ros.diffusion.ddpm import ddpm_step
 from olsd_ros.diffusion.masked import RePaint, masked_sample, repaint_levels
 from olsd_ros.diffusion.noise import fork_generator, randn
+from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.diffusion.sampling import ModelFn, make_stepper, sample
 from olsd_ros.diffusion.schedule import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 
 __all__ = [
-    "BETA_SCHEDULES", "PREDICTION_TYPES", "ModelFn", "NoiseSchedule", "RePaint", "ddim_step", "ddim_timesteps",
+    "BETA_SCHEDULES", "PREDICTION_TYPES", "ModelFn", "NoiseSchedule", "RePaint", "Sampler", "ddim_step",
+    "ddim_timesteps",
     "ddpm_step", "fork_generator", "make_stepper", "masked_sample", "randn", "repaint_levels", "sample",
 ]

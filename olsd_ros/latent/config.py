@@ -9,6 +9,7 @@ import torch
 
 from olsd_ros.config import ConfigError, checked
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
+from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.latent.graphs import LATENT_DEPTH
 from olsd_ros.latent.unet import LatentUNet
 
@@ -67,6 +68,10 @@ class LatentConfig:
 
     def build_schedule(self) -> NoiseSchedule:
         return NoiseSchedule(self.num_train_timesteps, self.beta_schedule, self.beta_start, self.beta_end)
+
+    def build_sampler(self, eta: float = 0.0) -> Sampler:
+        """DDIM with `eta` on this model's schedule, prediction type, spacing and clip."""
+        return Sampler(self.build_schedule(), self.prediction_type, "ddim", eta, self.spacing, self.clip)
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,8 @@ from pathlib import Path
 import torch
 
 from olsd_ros.checkpoint import CheckpointError, load_model, read_config
-from olsd_ros.diffusion import ModelFn, RePaint, masked_sample, sample
+from olsd_ros.diffusion import ModelFn, RePaint
+from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.latent.condition import node_condition
 from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
@@ -36,14 +37,18 @@ def split_model_config(model: dict) -> tuple[LatentConfig, LatentScale, str | No
 
 
 class LatentModel:
-    """A LatentUNet with its schedule and latent scale; the VAE it was trained for is `vae_sha256`."""
+    """A LatentUNet with its sampler (built once from the config) and latent scale; the VAE it was trained for is
+    `vae_sha256`."""
 
     def __init__(self, unet: LatentUNet, config: LatentConfig, scale: LatentScale, vae_sha256: str | None = None,
                  device: torch.device | str = "cpu", spec: str | None = None) -> None:
         self.device = torch.device(device)
         self.unet = unet.to(self.device).eval().requires_grad_(False)
         self.config, self.scale, self.vae_sha256, self.spec = config, scale, vae_sha256, spec
-        self.schedule = config.build_schedule()
+        self.sampler = config.build_sampler()
+
+    def _sampler(self, eta: float) -> Sampler:
+        return self.sampler if eta == 0.0 else self.config.build_sampler(eta)
 
     @classmethod
     def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
@@ -89,10 +94,9 @@ class LatentModel:
                  eta: float = 0.0, progress: bool = False, cells: torch.Tensor | None = None) -> torch.Tensor:
         """Latents float32 [N5, C] (VAE units) for the depth-5 graph of `graphs`, from `steps` DDIM steps;
         cells: the scans' condition float [B, K, cx, cy, cz] of a conditional model (None: unconditional)."""
-        c, graphs = self.config, self._graphs(graphs)
+        graphs = self._graphs(graphs)
         model_fn = as_model_fn(self.unet, graphs, self._condition(graphs, cells))
-        x = sample(model_fn, self._shape(graphs), self.schedule, steps, c.prediction_type,
-                   "ddim", eta, c.spacing, c.clip, generator, self.device, progress=progress)
+        x = self._sampler(eta).sample(model_fn, self._shape(graphs), steps, generator, self.device, progress)
         return self.scale.unscaled(x)
 
     @torch.inference_mode()
@@ -104,13 +108,13 @@ class LatentModel:
         Postconditioned blending at every step (optionally RePaint); masked rows come out exactly x_ref. cells:
         as in `generate` (a learned condition on top of the blending).
         """
-        c, graphs = self.config, self._graphs(graphs)
+        graphs = self._graphs(graphs)
         shape = self._shape(graphs)
         if tuple(x_ref.shape) != shape or tuple(mask.shape) != (shape[0], 1):
             raise ValueError(f"x_ref {tuple(x_ref.shape)} / mask {tuple(mask.shape)}: expected {shape} / "
                              f"({shape[0]}, 1) for this graph")
         x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
         model_fn = as_model_fn(self.unet, graphs, self._condition(graphs, cells))
-        x = masked_sample(model_fn, self.scale.scaled(x_ref), mask, self.schedule, steps,
-                          c.prediction_type, "ddim", eta, c.spacing, c.clip, repaint, shape, generator, progress)
+        x = self._sampler(eta).masked(model_fn, self.scale.scaled(x_ref), mask, steps, repaint, shape, generator,
+                                        progress)
         return torch.where(mask > 0, x_ref, self.scale.unscaled(x))

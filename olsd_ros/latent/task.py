@@ -22,7 +22,7 @@ from torch import nn
 from torch.utils.data import Dataset
 
 from olsd_ros.config import ConfigError, checked, resolve_device
-from olsd_ros.diffusion import randn, sample
+from olsd_ros.diffusion import randn
 from olsd_ros.latent.cache import build_latent_cache, read_index, vae_checksum
 from olsd_ros.latent.condition import num_channels
 from olsd_ros.latent.config import LatentConfig, LatentScale
@@ -141,8 +141,8 @@ class LatentTask:
             data_std, n = data_std + float(batch.x0.std()), n + 1
             if m < int(self.eval_cfg["samples"]):
                 c = self.config
-                x = sample(as_model_fn(model, batch.graphs, batch.cond), tuple(batch.x0.shape), self.schedule,
-                           int(self.eval_cfg["steps"]), c.prediction_type, "ddim", 0.0, c.spacing, c.clip, g, device)
+                x = c.build_sampler().sample(as_model_fn(model, batch.graphs, batch.cond), tuple(batch.x0.shape),
+                                             int(self.eval_cfg["steps"]), g, device)
                 sample_std, m = sample_std + float(x.std()), m + 1
         out = {**{f"mse_t{t}": v / max(n, 1) for t, v in mse.items()}, "data_std": data_std / max(n, 1)}
         if m:

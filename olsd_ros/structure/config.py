@@ -7,6 +7,7 @@ from typing import Any
 
 from olsd_ros.config import ConfigError, checked
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
+from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.structure.condition import FEATURES
 from olsd_ros.structure.unet import StructureUNet
 
@@ -74,3 +75,7 @@ class StructureConfig:
 
     def build_schedule(self) -> NoiseSchedule:
         return NoiseSchedule(self.num_train_timesteps, self.beta_schedule, self.beta_start, self.beta_end)
+
+    def build_sampler(self, eta: float = 0.0) -> Sampler:
+        """DDIM with `eta` on this model's schedule, prediction type, spacing and clip."""
+        return Sampler(self.build_schedule(), self.prediction_type, "ddim", eta, self.spacing, self.clip)

@@ -7,7 +7,8 @@ from pathlib import Path
 import torch
 
 from olsd_ros.checkpoint import load_model
-from olsd_ros.diffusion import ModelFn, RePaint, masked_sample, sample
+from olsd_ros.diffusion import ModelFn, RePaint
+from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.unet import StructureUNet
 
@@ -35,14 +36,18 @@ def as_model_fn(unet: torch.nn.Module, cond: torch.Tensor | None = None, guidanc
 
 
 class StructureModel:
-    """A StructureUNet with its schedule; outputs are bool split grids [B, X, Y, Z] (x0 > 0)."""
+    """A StructureUNet with its sampler (built once from the config); outputs are bool split grids [B, X, Y, Z]
+    (x0 > 0)."""
 
     def __init__(self, unet: StructureUNet, config: StructureConfig, device: torch.device | str = "cpu",
                  spec: str | None = None) -> None:
         self.device = torch.device(device)
         self.unet = unet.to(self.device).eval().requires_grad_(False)
         self.config, self.spec = config, spec
-        self.schedule = config.build_schedule()
+        self.sampler = config.build_sampler()
+
+    def _sampler(self, eta: float) -> Sampler:
+        return self.sampler if eta == 0.0 else self.config.build_sampler(eta)
 
     @classmethod
     def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
@@ -62,9 +67,8 @@ class StructureModel:
     def generate(self, batch: int = 1, steps: int = 20, generator: torch.Generator | None = None, eta: float = 0.0,
                  progress: bool = False) -> torch.Tensor:
         """bool [batch, X, Y, Z]: unconditional split grids from `steps` DDIM steps."""
-        c = self.config
-        x = sample(as_model_fn(self.unet), (batch, *self.shape), self.schedule, steps, c.prediction_type, "ddim", eta,
-                   c.spacing, c.clip, generator, self.device, progress=progress)
+        x = self._sampler(eta).sample(as_model_fn(self.unet), (batch, *self.shape), steps, generator,
+                                                  self.device, progress)
         return x[:, 0] > 0
 
     @property
@@ -81,7 +85,6 @@ class StructureModel:
 
         Known cells keep their reference value exactly; B = `batch` samples (default b) share the reference.
         """
-        c = self.config
         if cond is not None and not self.conditional:
             raise ValueError("this structure model was trained without scan conditioning; use blending")
         if cond is None and mask is None:
@@ -91,11 +94,10 @@ class StructureModel:
         model_fn = as_model_fn(self.unet, cond, guidance)
         b = (x_ref if x_ref is not None else cond).shape[0]
         shape = (batch or b, *self.shape)
+        sampler = self._sampler(eta)
         if mask is None:
-            x = sample(model_fn, shape, self.schedule, steps, c.prediction_type, "ddim", eta, c.spacing, c.clip,
-                       generator, self.device, progress=progress)
+            x = sampler.sample(model_fn, shape, steps, generator, self.device, progress)
         else:
             x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
-            x = masked_sample(model_fn, x_ref, mask, self.schedule, steps, c.prediction_type, "ddim", eta,
-                              c.spacing, c.clip, repaint, shape, generator, progress)
+            x = sampler.masked(model_fn, x_ref, mask, steps, repaint, shape, generator, progress)
         return x[:, 0] > 0

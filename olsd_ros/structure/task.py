@@ -19,7 +19,7 @@ from torch.utils.data import Dataset
 
 from olsd_ros.config import ConfigError, checked
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
-from olsd_ros.diffusion import randn, sample
+from olsd_ros.diffusion import randn
 from olsd_ros.spec import get_spec
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.dataset import ScanStructureDataset, split_signal
@@ -45,7 +45,7 @@ class StructureTask:
         self.data = checked(dict(cfg.data), DATA_KEYS, "structure data")
         if "root" not in self.data:
             raise ConfigError("structure data: missing 'root' (a folder holding sequences/NN/voxels/*.label)")
-        self.schedule = self.config.build_schedule()
+        self.schedule, self.sampler = self.config.build_schedule(), self.config.build_sampler()
 
     def build_model(self) -> nn.Module:
         return self.config.build_unet()
@@ -96,12 +96,11 @@ class StructureTask:
             occupancy += float((x0 > 0).float().mean())
             n += 1
             for steps, h in hits.items() if cond is not None else ():
-                pred = sample(as_model_fn(model, cond), x0.shape, self.schedule, steps, pt, "ddim", 0.0, c.spacing,
-                              c.clip, g, device) > 0
+                pred = self.sampler.sample(as_model_fn(model, cond), x0.shape, steps, g, device) > 0
                 h[0] += int((pred & (x0 > 0)).sum())
                 h[1] += int((pred | (x0 > 0)).sum())
-        samples = sample(as_model_fn(model), (int(self.eval_cfg["samples"]), 1, *c.coarse), self.schedule,
-                         int(self.eval_cfg["steps"]), pt, "ddim", 0.0, c.spacing, c.clip, g, device)
+        samples = self.sampler.sample(as_model_fn(model), (int(self.eval_cfg["samples"]), 1, *c.coarse),
+                                      int(self.eval_cfg["steps"]), g, device)
         occ_sample, occ_val = float((samples > 0).float().mean()), occupancy / max(n, 1)
         out = {**{f"mse_t{t}": v / max(n, 1) for t, v in mse.items()}, "occupancy_val": occ_val,
                "occupancy_sample": occ_sample, "occupancy_gap": abs(occ_sample - occ_val)}
