@@ -33,6 +33,7 @@ setup(
     install_requires=[
         "setuptools",
         "numpy>=1.24",
+        "scipy>=1.10",
         "pyyaml>=6",
         "tqdm>=4.60",
         "matplotlib>=3.7",

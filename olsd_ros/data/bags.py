@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import rosbag_messages as rm
@@ -34,27 +35,16 @@ STORAGES = ("mcap", "sqlite3")
 
 
 def matrix_to_quaternion(matrix: np.ndarray) -> np.ndarray:
-    """Unit quaternion (x, y, z, w), w >= 0, nearest to the rotation of a [4, 4] or [3, 3] matrix."""
-    r = np.asarray(matrix, dtype=np.float64)[:3, :3]
-    k = np.array([
-        [r[0, 0] - r[1, 1] - r[2, 2], r[1, 0] + r[0, 1], r[2, 0] + r[0, 2], r[2, 1] - r[1, 2]],
-        [r[1, 0] + r[0, 1], r[1, 1] - r[0, 0] - r[2, 2], r[2, 1] + r[1, 2], r[0, 2] - r[2, 0]],
-        [r[2, 0] + r[0, 2], r[2, 1] + r[1, 2], r[2, 2] - r[0, 0] - r[1, 1], r[1, 0] - r[0, 1]],
-        [r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1], r[0, 0] + r[1, 1] + r[2, 2]],
-    ]) / 3.0
-    q = np.linalg.eigh(k)[1][:, -1]
+    """Unit quaternion (x, y, z, w), w >= 0, of the rotation of a [4, 4] or [3, 3] matrix (scipy, nearest rotation
+    for a slightly non-orthogonal one)."""
+    q = Rotation.from_matrix(np.asarray(matrix, dtype=np.float64)[:3, :3]).as_quat()
     return q if q[3] >= 0 else -q
 
 
 def quaternion_to_matrix(translation: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
-    """[4, 4] transform from a translation (x, y, z) in m and a quaternion (x, y, z, w)."""
-    x, y, z, w = np.asarray(quaternion, dtype=np.float64) / np.linalg.norm(quaternion)
+    """[4, 4] transform from a translation (x, y, z) in m and a quaternion (x, y, z, w), normalised by scipy."""
     out = np.eye(4)
-    out[:3, :3] = [
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ]
+    out[:3, :3] = Rotation.from_quat(np.asarray(quaternion, dtype=np.float64)).as_matrix()
     out[:3, 3] = translation
     return out
 
@@ -339,18 +329,8 @@ class Trajectory:
             return quaternion_to_matrix(self.translations[i], self.quaternions[i])
         a = (stamp_ns - stamps[i]) / (stamps[i + 1] - stamps[i])
         translation = (1 - a) * self.translations[i] + a * self.translations[i + 1]
-        return quaternion_to_matrix(translation, _slerp(self.quaternions[i], self.quaternions[i + 1], a))
-
-
-def _slerp(q0: np.ndarray, q1: np.ndarray, a: float) -> np.ndarray:
-    dot = float(np.dot(q0, q1))
-    if dot < 0:
-        q1, dot = -q1, -dot
-    if dot > 0.9995:
-        q = (1 - a) * q0 + a * q1
-        return q / np.linalg.norm(q)
-    theta = np.arccos(dot)
-    return (np.sin((1 - a) * theta) * q0 + np.sin(a * theta) * q1) / np.sin(theta)
+        rotation = Slerp([0.0, 1.0], Rotation.from_quat(self.quaternions[i:i + 2]))([a])[0]
+        return quaternion_to_matrix(translation, rotation.as_quat())
 
 
 def read_trajectory(path: str | os.PathLike, parent: str = "odom", child: str = "velodyne") -> Trajectory:
