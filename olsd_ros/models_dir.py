@@ -12,6 +12,7 @@ STAGES = ("vae", "structure", "latent")
 COMPLETION_STEPS = 3
 """DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): the
 fastest measured without a loss in held-out IoU / mIoU against 5-50 steps (docs/benchmark.md)."""
+MASK_MODES = ("occupied", "tristate")
 COMPLETION_MASK_MODE = "tristate"
 """What the scan pins in the shipped setting: hit voxels and ray-carved free voxels (projective carving,
 grid/carving.py; the first benchmark: held-out IoU 0.40 vs 0.30 with hits only; docs/benchmark.md)."""

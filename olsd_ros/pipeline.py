@@ -34,19 +34,16 @@ from olsd_ros.latent.graphs import latent_graphs
 from olsd_ros.latent.model import LatentModel
 from olsd_ros.models_dir import (
     AUTO_CONDITIONING,
-    COMPLETION_CONDITIONING,
-    COMPLETION_MASK_MODE,
-    COMPLETION_MIN_SEEN,
-    COMPLETION_STEPS,
     CONDITIONING_MODES,
     check_model_dir,
 )
 from olsd_ros.octree.graphs import OctreeGraphs
+from olsd_ros.options import DEFAULT_OPTIONS, SamplingOptions
 from olsd_ros.segment.model import STAGE as SEGMENT_STAGE
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.structure.condition import FEATURE_REACH, scan_features
-from olsd_ros.structure.masks import check_mode, condition_from_state
+from olsd_ros.structure.masks import condition_from_state
 from olsd_ros.structure.model import StructureModel
 from olsd_ros.taxonomy import IGNORE
 from olsd_ros.vae.model import GraphVAE
@@ -68,19 +65,6 @@ class Completion:
     uncertainty: np.ndarray | None = None
     notes: list[str] = field(default_factory=list)
     visibility: np.ndarray | None = None
-
-
-@dataclass(frozen=True)
-class SamplingOptions:
-    structure_steps: int = COMPLETION_STEPS
-    latent_steps: int = COMPLETION_STEPS
-    mask_mode: str = COMPLETION_MASK_MODE
-    repaint: RePaint | None = None
-    seed: int = 0
-    num_samples: int = 1
-    conditioning: str = COMPLETION_CONDITIONING
-    guidance: float = 1.0
-    min_seen: float = COMPLETION_MIN_SEEN
 
 
 class _Timer:
@@ -243,33 +227,29 @@ class CompletionPipeline:
 
     # ---- public API ----------------------------------------------------------------------------
     @torch.no_grad()
-    def complete(self, points: np.ndarray, labels: np.ndarray | None = None,
-                 structure_steps: int = COMPLETION_STEPS, latent_steps: int = COMPLETION_STEPS,
-                 mask_mode: str = COMPLETION_MASK_MODE, seed: int = 0, repaint: RePaint | None = None,
-                 num_samples: int = 1, max_range: float = 80.0, keep_observed: bool = True,
-                 structure: np.ndarray | None = None, conditioning: str = COMPLETION_CONDITIONING,
-                 guidance: float = 1.0, segment: bool = True, min_seen: float = COMPLETION_MIN_SEEN) -> Completion:
+    def complete(self, points: np.ndarray, labels: np.ndarray | None = None, opts: SamplingOptions = DEFAULT_OPTIONS,
+                 *, max_range: float = 80.0, keep_observed: bool = True, structure: np.ndarray | None = None,
+                 segment: bool = True) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
-        Stage 1 is conditioned on the scan's coarse evidence and / or blended with its coarse cells
-        (`conditioning`: auto, learned, blend, both; `guidance` != 1: classifier-free guidance of a learned
-        conditioning). With labels, the labeled voxels are encoded by the VAE and anchor the latents at
-        observed nodes (stage 2 blending); without, the segmentation front end (`segment/`, if the model dir has
-        one and `segment`) labels the hit voxels first and those labels take the same path. A scan-conditioned
-        stage 2 takes each node's scan evidence and hit class shares instead (`conditioning` learned, the auto
-        default: the sparse encoding of a cell's few hits is no anchor) or as well (both). keep_observed (the
-        default; off only for ablations) applies the observation to the decoded grids: every hit voxel occupied
-        (with its label where known, else a class the prediction gives nearby), every voxel carved by the scan's
-        rays (mask_mode tristate) empty. min_seen (blending): a non-empty cell's latent is pinned to its encoded
-        hits only when the scan saw at least this share of its voxels (else stage 2 completes it). A scan with no
-        point inside the volume degrades to generation (and says so in `notes`).
+        opts: how to sample (SamplingOptions). Stage 1 is conditioned on the scan's coarse evidence and / or
+        blended with its coarse cells (`opts.conditioning`: auto, learned, blend, both; `opts.guidance` != 1:
+        classifier-free guidance of a learned conditioning). With labels, the labeled voxels are encoded by the
+        VAE and anchor the latents at observed nodes (stage 2 blending); without, the segmentation front end
+        (`segment/`, if the model dir has one and `segment`) labels the hit voxels first and those labels take
+        the same path. A scan-conditioned stage 2 takes each node's scan evidence and hit class shares instead
+        (`conditioning` learned, the auto default: the sparse encoding of a cell's few hits is no anchor) or as
+        well (both). keep_observed (the default; off only for ablations) applies the observation to the decoded
+        grids: every hit voxel occupied (with its label where known, else a class the prediction gives nearby),
+        every voxel carved by the scan's rays (mask_mode tristate) empty. min_seen (blending): a non-empty
+        cell's latent is pinned to its encoded hits only when the scan saw at least this share of its voxels
+        (else stage 2 completes it). A scan with no point inside the volume degrades to generation (and says so
+        in `notes`).
         structure: bool [32, 32, 16] a given coarse occupancy (e.g. the ground truth's, the paper's semantic
         completion protocol) replaces stage 1.
         """
         t0, notes = time.perf_counter(), []
-        opts = SamplingOptions(structure_steps, latent_steps, check_mode(mask_mode), repaint, seed, num_samples,
-                               conditioning, guidance, min_seen)
-        mode = self.conditioning(conditioning)
+        conditioning, mode = opts.conditioning, self.conditioning(opts.conditioning)
         if conditioning == "auto" and mode == "blend":
             notes.append("structure model not scan-conditioned: stage 1 blends the scan's coarse cells")
         if conditioning != "blend" and not self.latent.conditional:
@@ -310,28 +290,14 @@ class CompletionPipeline:
         if structure is None:
             grids, split = self._run(state, known, opts, timer, features if learned else None, fine, cells)
         else:
-            split = torch.from_numpy(self._checked_structure(structure))[None].expand(num_samples, -1, -1, -1)
-            grids = self._semantics(split, known, None, opts, timer, self._generator(seed), fine, cells)
+            split = torch.from_numpy(self._checked_structure(structure))[None].expand(opts.num_samples, -1, -1, -1)
+            grids = self._semantics(split, known, None, opts, timer, self._generator(opts.seed), fine, cells)
         if keep_observed:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)
         result = self._finish(grids, split, observed, timer, notes, t0)
         result.visibility = fine
         return result
-
-    @torch.no_grad()
-    def complete_semantics(self, split_grid: np.ndarray, known_grid: np.ndarray | None = None,
-                           latent_steps: int = COMPLETION_STEPS, seed: int = 0,
-                           repaint: RePaint | None = None) -> Completion:
-        """Stage 2 only, on a given structure bool [32, 32, 16] (e.g. ground-truth coarse occupancy, the paper's
-        semantic-completion protocol), anchored to the labeled voxels of known_grid uint8 [X, Y, Z] if given."""
-        split_grid = self._checked_structure(split_grid)
-        t0, timer = time.perf_counter(), _Timer(self.device)
-        opts = SamplingOptions(latent_steps=latent_steps, repaint=repaint, seed=seed)
-        split = torch.from_numpy(split_grid)[None]
-        grids = self._semantics(split, known_grid, None, opts, timer, self._generator(seed))
-        observed = known_grid if known_grid is not None else np.zeros(self.spec.grid, dtype=np.uint8)
-        return self._finish(grids, split, observed, timer, [], t0)
 
     @torch.no_grad()
     def generate(self, seed: int = 0, structure_steps: int = 10, latent_steps: int = 10,

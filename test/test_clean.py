@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from olsd_ros.grid.clean import EMPTY, MIN_RANGE, NON_FINITE, OUT_OF_RANGE, ScanError, clean_points, usable
+from olsd_ros.options import SamplingOptions
 
 
 def test_clean_points_keeps_finite_points_in_range_and_counts_the_rest():
@@ -60,7 +61,8 @@ def test_every_path_drops_the_same_points(tiny_models):
     pts[::17] = np.nan
     pts[::23] = 0.0
     want = vz.occupancy(pts[usable(pts, 30.0)], spec)
-    result = CompletionPipeline.from_pretrained(tiny_models, "cpu").complete(pts, None, 1, 1, max_range=30.0)
+    pipeline = CompletionPipeline.from_pretrained(tiny_models, "cpu")
+    result = pipeline.complete(pts, None, SamplingOptions(1, 1), max_range=30.0)
     np.testing.assert_array_equal(result.observed > 0, want)
     scan = ScanBaseline(EvalSettings("in", "out", preset="kitti", max_range=30.0)).predict(pts, None)
     np.testing.assert_array_equal(scan.grid > 0, want)

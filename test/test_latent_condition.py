@@ -11,6 +11,7 @@ import torch.nn.functional as F
 from olsd_ros.latent.condition import cell_condition, class_shares, node_condition, num_channels
 from olsd_ros.latent.graphs import LATENT_DEPTH, latent_graphs
 from olsd_ros.latent.unet import LatentUNet
+from olsd_ros.options import SamplingOptions
 from olsd_ros.spec import get_spec
 from olsd_ros.structure.condition import FEATURES
 from olsd_ros.taxonomy import IGNORE
@@ -95,8 +96,8 @@ def test_pipeline_stage2_takes_the_scan_condition(tiny_models):
     seen = []
     original = pipe.latent.unet.forward
     pipe.latent.unet.forward = lambda x, t, graphs, cond=None: (seen.append(cond), original(x, t, graphs, cond))[1]
-    pipe.complete(points, conditioning="auto")
+    pipe.complete(points, None, SamplingOptions(conditioning="auto"))
     assert seen and all(c is not None and c.abs().sum() > 0 for c in seen)
     seen.clear()
-    pipe.complete(points, conditioning="blend")
+    pipe.complete(points, None, SamplingOptions(conditioning="blend"))
     assert seen and all(c is None for c in seen)

@@ -29,6 +29,7 @@ from olsd_ros.node import messages, params
 from olsd_ros.node.scan_input import Rejected, prepare
 from olsd_ros.node.stats import Stats
 from olsd_ros.node.worker import LatestQueue, Worker
+from olsd_ros.options import DEFAULT_OPTIONS
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -60,11 +61,10 @@ class EchoPipeline:
         self.calls: list[dict] = []
         self.fail_next = False
 
-    def complete(self, points, labels=None, structure_steps=COMPLETION_STEPS, latent_steps=COMPLETION_STEPS,
-                 mask_mode=COMPLETION_MASK_MODE, seed=0, max_range=80.0, conditioning="auto", guidance=1.0,
-                 segment=True):
-        self.calls.append(dict(n=len(points), labels=labels, structure_steps=structure_steps, mask_mode=mask_mode,
-                               max_range=max_range, conditioning=conditioning, guidance=guidance))
+    def complete(self, points, labels=None, opts=DEFAULT_OPTIONS, *, max_range=80.0, segment=True):
+        self.calls.append(dict(n=len(points), labels=labels, structure_steps=opts.structure_steps,
+                               mask_mode=opts.mask_mode, max_range=max_range, conditioning=opts.conditioning,
+                               guidance=opts.guidance))
         if self.fail_next:
             self.fail_next = False
             raise RuntimeError("injected pipeline failure")

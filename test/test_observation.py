@@ -18,6 +18,7 @@ from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.observation import enforce_observation
+from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
 from olsd_ros.taxonomy import IGNORE
@@ -99,7 +100,7 @@ def pipeline(tiny_models):
 @given(scan=scans())
 def test_complete_obeys_the_observation(pipeline, conditioning, scan):
     points, labels = scan
-    result = pipeline.complete(points, labels, 2, 2, conditioning=conditioning, seed=1)
+    result = pipeline.complete(points, labels, SamplingOptions(2, 2, seed=1, conditioning=conditioning))
     assert_observed(result.grid, points, labels)
     assert result.visibility is not None and (result.visibility == carving.OCCUPIED).sum() == \
         vz.occupancy(points, KITTI).sum()
@@ -110,7 +111,7 @@ def test_complete_obeys_the_observation(pipeline, conditioning, scan):
 def test_geometry_only_hits_are_occupied_with_or_without_the_front_end(pipeline, scan):
     points, _ = scan
     for segment in (True, False):
-        result = pipeline.complete(points, None, 2, 2, seed=0, segment=segment)
+        result = pipeline.complete(points, None, SamplingOptions(2, 2, seed=0), segment=segment)
         assert_observed(result.grid, points, None)
         assert any("segmentation front end" in n for n in result.notes) == segment
 
@@ -119,7 +120,7 @@ def test_geometry_only_hits_are_occupied_with_or_without_the_front_end(pipeline,
 @given(scan=scans(labeled=False))
 def test_occupied_mask_mode_pins_hits(pipeline, scan):
     points, _ = scan
-    assert_observed(pipeline.complete(points, None, 2, 2, mask_mode="occupied").grid, points, None, carved=False)
+    assert_observed(pipeline.complete(points, None, SamplingOptions(2, 2, "occupied")).grid, points, None, carved=False)
 
 
 @SLOW
@@ -140,13 +141,13 @@ def test_old_model_dir_blends_and_refuses_learned_conditioning(tiny_models):
     old = CompletionPipeline.from_pretrained(tiny_models.parent / "models_blend", "cpu")
     assert old.conditioning("auto") == "blend" and old.segmenter is None
     points, _ = random_scan(3, 200, labeled=False)
-    result = old.complete(points, None, 2, 2)
+    result = old.complete(points, None, SamplingOptions(2, 2))
     assert any("structure model not scan-conditioned" in n for n in result.notes)
     assert any("latent model not scan-conditioned" in n for n in result.notes)
     assert old.latent_conditioning("learned") == "blend"
     assert_observed(result.grid, points, None)
     with pytest.raises(OlsdError, match="scan-conditioned structure model"):
-        old.complete(points, None, 2, 2, conditioning="learned")
+        old.complete(points, None, SamplingOptions(2, 2, conditioning="learned"))
 
 
 @pytest.fixture(scope="module")

@@ -8,6 +8,7 @@ from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
 from olsd_ros.structure.condition import coarse_state_of_scan
@@ -34,17 +35,17 @@ def scan(kitti_seq):
 
 def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
     points, labels = scan
-    a = pipeline.complete(points, labels, 3, 3, seed=1)
+    a = pipeline.complete(points, labels, SamplingOptions(3, 3, seed=1))
     assert a.grid.shape == KITTI.grid and a.grid.dtype == np.uint8 and set(a.timings_ms) == STAGES
     observed_cells = vz.coarse_occupancy(vz.occupancy(points, KITTI), KITTI)
     assert a.split_grid[observed_cells].all()  # the structure stage keeps every observed-occupied cell
-    b = pipeline.complete(points, labels, 3, 3, seed=1)
+    b = pipeline.complete(points, labels, SamplingOptions(3, 3, seed=1))
     assert np.array_equal(a.grid, b.grid) and np.array_equal(a.split_grid, b.split_grid)
-    c = pipeline.complete(points, labels, 3, 3, seed=2)
+    c = pipeline.complete(points, labels, SamplingOptions(3, 3, seed=2))
     assert not np.array_equal(a.split_grid, c.split_grid)
-    unlabeled = pipeline.complete(points, None, 3, 3, seed=1, segment=False)
+    unlabeled = pipeline.complete(points, None, SamplingOptions(3, 3, seed=1), segment=False)
     assert unlabeled.split_grid[observed_cells].all() and (unlabeled.observed[unlabeled.observed > 0] == 255).all()
-    segmented = pipeline.complete(points, None, 3, 3, seed=1)  # the front end labels the hits
+    segmented = pipeline.complete(points, None, SamplingOptions(3, 3, seed=1))  # the front end labels the hits
     hits = segmented.observed > 0
     assert np.array_equal(hits, unlabeled.observed > 0) and (segmented.observed[hits] < KITTI.num_classes).all()
     assert "segment" in segmented.timings_ms
@@ -53,7 +54,7 @@ def test_complete_keeps_observed_structure_and_is_seeded(pipeline, scan):
 @pytest.mark.parametrize("conditioning", ["blend", "both"])
 def test_tristate_blending_keeps_carved_cells_free(pipeline, scan, conditioning):
     points, labels = scan
-    result = pipeline.complete(points, labels, 3, 3, mask_mode="tristate", seed=0, conditioning=conditioning)
+    result = pipeline.complete(points, labels, SamplingOptions(3, 3, "tristate", seed=0, conditioning=conditioning))
     state = coarse_state_of_scan(points, KITTI)
     assert not result.split_grid[state == carving.FREE].any()
     assert result.split_grid[state == carving.OCCUPIED].all()
@@ -61,7 +62,7 @@ def test_tristate_blending_keeps_carved_cells_free(pipeline, scan, conditioning)
 
 def test_samples_give_uncertainty(pipeline, scan):
     points, labels = scan
-    result = pipeline.complete(points, labels, 2, 2, seed=0, num_samples=2)
+    result = pipeline.complete(points, labels, SamplingOptions(2, 2, seed=0, num_samples=2))
     assert result.uncertainty is not None and result.uncertainty.shape == KITTI.grid
     assert 0.0 <= result.uncertainty.min() and result.uncertainty.max() <= 0.5
 
@@ -87,10 +88,10 @@ def test_bad_input(pipeline, scan):
     with pytest.raises(DataFormatError, match="beyond max_range"):
         pipeline.complete(points * 1000.0, max_range=80.0)
     behind = np.array([[-5.0, 0.0, 0.0], [-10.0, 2.0, 0.0]])  # finite, in range, outside the forward volume
-    result = pipeline.complete(behind, None, 2, 2)
+    result = pipeline.complete(behind, None, SamplingOptions(2, 2))
     assert any("generated unconditionally" in n for n in result.notes)
     noisy = np.concatenate([points, np.full((5, 3), np.nan)])
-    assert any("non-finite" in n for n in pipeline.complete(noisy, None, 2, 2).notes)
+    assert any("non-finite" in n for n in pipeline.complete(noisy, None, SamplingOptions(2, 2)).notes)
 
 
 def test_missing_stage_is_named(models, tmp_path):
@@ -122,10 +123,11 @@ def test_cli_complete_generate_extend(models, kitti_seq, tmp_path):
 def test_semantics_on_a_given_structure(pipeline, scan):
     points, labels = scan
     given = vz.coarse_occupancy(vz.occupancy(points, KITTI), KITTI)
-    observed = vz.semantic_grid(points, labels, KITTI)
-    result = pipeline.complete_semantics(given, observed, latent_steps=2, seed=0)
+    given[20:, :4] = True  # cells the scan did not hit
+    result = pipeline.complete(points, labels, SamplingOptions(2, 2, seed=0), structure=given)
     produced = vz.coarse_occupancy(result.grid > 0, KITTI)
     assert not produced[~given].any()  # voxels only inside the given structure
-    assert set(result.timings_ms) == {"graph", "latent", "decode", "total"}
+    assert "structure" not in result.timings_ms and {"graph", "latent", "decode"} <= set(result.timings_ms)
+    np.testing.assert_array_equal(result.split_grid, given)
     with pytest.raises(DataFormatError, match="split grid"):
-        pipeline.complete_semantics(np.zeros((4, 4, 4), dtype=bool))
+        pipeline.complete(points, labels, structure=np.zeros((4, 4, 4), dtype=bool))

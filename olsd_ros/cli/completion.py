@@ -10,7 +10,8 @@ import argparse
 from typing import TYPE_CHECKING
 
 from olsd_ros.cli.eval import add_conditioning_args
-from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS
+from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS, MASK_MODES
+from olsd_ros.options import SamplingOptions
 
 if TYPE_CHECKING:
     from olsd_ros.diffusion import RePaint
@@ -33,7 +34,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c = subparsers.add_parser("complete", help="complete one scan into a semantic voxel grid")
     c.add_argument("scan", help="scan .bin (float32 x,y,z,intensity, sensor frame)")
     c.add_argument("--labels", help="point labels .label (raw ids) to anchor the semantics")
-    c.add_argument("--mask-mode", choices=("occupied", "tristate"), default=COMPLETION_MASK_MODE)
+    c.add_argument("--mask-mode", choices=MASK_MODES, default=COMPLETION_MASK_MODE)
     c.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
     add_conditioning_args(c)
     _common(c, COMPLETION_STEPS)
@@ -85,10 +86,9 @@ def run_complete(args: argparse.Namespace) -> int:
     labels = None
     if args.labels:
         labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
-    result = pipeline.complete(scan[:, :3], labels, args.structure_steps, args.latent_steps, args.mask_mode,
-                               args.seed, _repaint(args), args.samples, args.max_range,
-                               conditioning=args.conditioning, guidance=args.guidance, segment=not args.no_segment,
-                               min_seen=args.min_seen)
+    opts = SamplingOptions(args.structure_steps, args.latent_steps, args.mask_mode, _repaint(args), args.seed,
+                           args.samples, args.conditioning, args.guidance, args.min_seen)
+    result = pipeline.complete(scan[:, :3], labels, opts, max_range=args.max_range, segment=not args.no_segment)
     return _write(args, pipeline, result, "completion")
 
 

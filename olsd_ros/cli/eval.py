@@ -15,6 +15,7 @@ from olsd_ros.models_dir import (
     COMPLETION_MIN_SEEN,
     COMPLETION_STEPS,
     CONDITIONING_MODES,
+    MASK_MODES,
 )
 
 if TYPE_CHECKING:
@@ -35,7 +36,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help=f"DDIM steps of stage 1 ({COMPLETION_STEPS}: the node's default)")
     p.add_argument("--latent-steps", type=int, default=COMPLETION_STEPS,
                    help=f"DDIM steps of stage 2 ({COMPLETION_STEPS}: the node's default)")
-    p.add_argument("--mask-mode", choices=("occupied", "tristate"), default=COMPLETION_MASK_MODE,
+    p.add_argument("--mask-mode", choices=MASK_MODES, default=COMPLETION_MASK_MODE,
                    help="what the scan pins: hit cells, or also ray-carved free cells (default)")
     add_conditioning_args(p)
     p.add_argument("--use-labels", action="store_true", help="feed the scans' point labels to the method (an "

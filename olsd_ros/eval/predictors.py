@@ -25,6 +25,7 @@ from olsd_ros.grid.clean import clean_points
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.model import LMSCNet, predict_labels
 from olsd_ros.models_dir import stage_dir
+from olsd_ros.options import SamplingOptions
 from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
@@ -63,10 +64,10 @@ class OlsdPredictor:
 
     def predict(self, xyz: np.ndarray, labels: np.ndarray | None, structure: np.ndarray | None = None) -> Prediction:
         s = self.s
-        c = self.pipeline.complete(xyz, labels, s.structure_steps, s.latent_steps, s.mask_mode, s.seed,
-                                   max_range=s.max_range, keep_observed=s.keep_observed, structure=structure,
-                                   conditioning=s.conditioning, guidance=s.guidance, segment=s.segment,
-                                   min_seen=s.min_seen)
+        opts = SamplingOptions(s.structure_steps, s.latent_steps, s.mask_mode, seed=s.seed,
+                               conditioning=s.conditioning, guidance=s.guidance, min_seen=s.min_seen)
+        c = self.pipeline.complete(xyz, labels, opts, max_range=s.max_range, keep_observed=s.keep_observed,
+                                   structure=structure, segment=s.segment)
         return Prediction(c.grid, c.timings_ms, c.notes)
 
 

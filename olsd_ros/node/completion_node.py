@@ -39,9 +39,6 @@ from visualization_msgs.msg import MarkerArray
 from olsd_ros.data.grid_cloud import grid_cloud
 from olsd_ros.errors import OlsdError
 from olsd_ros.models_dir import (
-    COMPLETION_CONDITIONING,
-    COMPLETION_MASK_MODE,
-    COMPLETION_STEPS,
     check_model_dir,
     default_model_dir,
 )
@@ -50,6 +47,7 @@ from olsd_ros.node.params import PARAMS, Settings, descriptor, validate
 from olsd_ros.node.scan_input import Rejected, prepare
 from olsd_ros.node.stats import LogThrottle, Snapshot, Stats
 from olsd_ros.node.worker import LatestQueue, Worker
+from olsd_ros.options import SamplingOptions
 from olsd_ros.spec import SceneSpec, get_spec
 
 NODE_NAME = "completion_node"
@@ -70,10 +68,8 @@ class Pipeline(Protocol):
 
     spec: SceneSpec
 
-    def complete(self, points: np.ndarray, labels: np.ndarray | None = None, structure_steps: int = COMPLETION_STEPS,
-                 latent_steps: int = COMPLETION_STEPS, mask_mode: str = COMPLETION_MASK_MODE,
-                 seed: int = 0, max_range: float = 80.0, conditioning: str = COMPLETION_CONDITIONING,
-                 guidance: float = 1.0, segment: bool = True) -> Completion: ...
+    def complete(self, points: np.ndarray, labels: np.ndarray | None = None, opts: SamplingOptions = ..., *,
+                 max_range: float = 80.0, segment: bool = True) -> Completion: ...
 
     def conditioning(self, mode: str) -> str: ...
 
@@ -224,10 +220,9 @@ class CompletionNode(Node):
             read_ms = (time.perf_counter() - start) * 1e3
             if scan.warning:
                 self._warn(scan.warning)
-            completion = self.pipeline.complete(scan.points, scan.labels, structure_steps=settings.structure_steps,
-                                                latent_steps=settings.latent_steps, mask_mode=settings.mask_mode,
-                                                seed=settings.seed, max_range=settings.max_range or np.inf,
-                                                conditioning=settings.conditioning, guidance=settings.guidance,
+            opts = SamplingOptions(settings.structure_steps, settings.latent_steps, settings.mask_mode,
+                                   seed=settings.seed, conditioning=settings.conditioning, guidance=settings.guidance)
+            completion = self.pipeline.complete(scan.points, scan.labels, opts, max_range=settings.max_range or np.inf,
                                                 segment=settings.segment)
             publish_start = time.perf_counter()
             header = Header(stamp=job.msg.header.stamp, frame_id=scan.frame_id)

@@ -12,11 +12,16 @@ from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-from olsd_ros.models_dir import COMPLETION_CONDITIONING, COMPLETION_MASK_MODE, COMPLETION_STEPS, CONDITIONING_MODES
+from olsd_ros.models_dir import (
+    COMPLETION_CONDITIONING,
+    COMPLETION_MASK_MODE,
+    COMPLETION_STEPS,
+    CONDITIONING_MODES,
+    MASK_MODES,
+)
 from olsd_ros.spec import PRESETS
 
 DEVICES = ("auto", "cpu", "cuda")
-MASK_MODES = ("occupied", "tristate")
 MAX_STEPS = 1000
 MAX_SEED = 2**31 - 1
 

@@ -11,9 +11,8 @@ import torch
 
 from olsd_ros.grid.carving import OCCUPIED, UNKNOWN, coarse_tri_state_of_scan
 from olsd_ros.grid.voxelize import coarse_occupancy, occupancy
+from olsd_ros.models_dir import MASK_MODES
 from olsd_ros.spec import SceneSpec
-
-MASK_MODES = ("occupied", "tristate")
 
 
 def check_mode(mode: str) -> str:
