@@ -30,7 +30,7 @@ from olsd_ros.grid.clean import clean_points
 from olsd_ros.grid.observation import enforce_observation
 from olsd_ros.latent.blend import known_latents, seen_share
 from olsd_ros.latent.condition import cell_condition
-from olsd_ros.latent.graphs import latent_graphs
+from olsd_ros.latent.graphs import LATENT_DEPTH, latent_graphs
 from olsd_ros.latent.model import LatentModel
 from olsd_ros.models_dir import (
     AUTO_CONDITIONING,
@@ -110,8 +110,8 @@ class CompletionPipeline:
         with describes_weights(model_dir / "latent"):
             latent = LatentModel.from_pretrained(model_dir / "latent", dev, spec.name)
         latent.check_vae(model_dir / "vae")
-        if vae.cfg.depth_stop != 5:
-            raise CheckpointError(f"{model_dir / 'vae'}: the pipeline needs a VAE with depth_stop 5 "
+        if vae.cfg.depth_stop != LATENT_DEPTH:
+            raise CheckpointError(f"{model_dir / 'vae'}: the pipeline needs a VAE with depth_stop {LATENT_DEPTH} "
                                   f"(latents on stage 1's depth-5 graph), got {vae.cfg.depth_stop}")
         segmenter = None
         if (model_dir / SEGMENT_STAGE / "config.yaml").is_file():
@@ -162,7 +162,7 @@ class CompletionPipeline:
 
     # ---- stages --------------------------------------------------------------------------------
     def _decode(self, graphs: OctreeGraphs, z: torch.Tensor) -> torch.Tensor:
-        decoded = self.vae.decode(z, graphs, known_depth=5)
+        decoded = self.vae.decode(z, graphs, known_depth=LATENT_DEPTH)
         b = graphs.octree.batch_size
         return self.vae.to_grid(decoded, (b, *self.spec.grid))
 

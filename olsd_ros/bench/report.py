@@ -7,11 +7,8 @@ matrices, latency percentiles over all frames, per-stage medians, the largest pe
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from olsd_ros.bench.jobs import Job, job_dir
 from olsd_ros.eval.report import Report
@@ -27,16 +24,14 @@ def merged_row(out: Path, jobs: list[Job]) -> dict[str, Any]:
         if not (d / "report.json").is_file() or not (d / "job.json").is_file():
             missing.append(job.key)
             continue
-        data = json.loads((d / "report.json").read_text())
+        report = Report.read(d / "report.json", names)
         meta = json.loads((d / "job.json").read_text())
         rss.append(meta["max_rss_mib"])
         rcs.append(meta["rc"])
         if merged is None:
-            merged = Report(Path(os.devnull), data["summary"]["setting"], names)
-        merged.frames += data["frames"]
-        merged.confusion.matrix += np.asarray(data["confusion"], dtype=np.int64)
-        for name, matrix in data.get("split_confusion", {}).items():
-            merged.splits[name].matrix += np.asarray(matrix, dtype=np.int64)
+            merged = report
+        else:
+            merged.absorb(report)
     row = {"jobs": len(jobs), "missing_jobs": missing, "exit_codes": rcs,
            "peak_rss_mib": max(rss) if rss else None}
     if merged is not None:

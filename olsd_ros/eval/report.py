@@ -34,21 +34,35 @@ class Report:
         self.splits = {name: SSCConfusion(len(class_names)) for name in SPLITS}
 
     @classmethod
-    def resume(cls, path: Path, setting: dict[str, Any], class_names: tuple[str, ...]) -> Report:
-        """The report at `path`, which must have been written with the same setting (but `frames`)."""
+    def read(cls, path: Path, class_names: tuple[str, ...]) -> Report:
+        """The report written at `path` (frames, confusion matrices and setting)."""
         data = json.loads(path.read_text())
-        old = {k: v for k, v in data["summary"]["setting"].items() if k not in RESUME_IGNORES}
-        new = {k: v for k, v in setting.items() if k not in RESUME_IGNORES}
-        if old != new:
-            diff = sorted(k for k in old.keys() | new.keys() if old.get(k) != new.get(k))
-            raise OlsdError(f"{path}: --resume with a different setting ({', '.join(diff)}); "
-                            "use the same options or another --out")
-        report = cls(path, setting, class_names)
+        report = cls(path, data["summary"]["setting"], class_names)
         report.frames = data["frames"]
         report.confusion.matrix = np.asarray(data["confusion"], dtype=np.int64)
         for name, matrix in data.get("split_confusion", {}).items():
             report.splits[name].matrix = np.asarray(matrix, dtype=np.int64)
         return report
+
+    @classmethod
+    def resume(cls, path: Path, setting: dict[str, Any], class_names: tuple[str, ...]) -> Report:
+        """The report at `path`, which must have been written with the same setting (but `frames`)."""
+        report = cls.read(path, class_names)
+        old = {k: v for k, v in report.setting.items() if k not in RESUME_IGNORES}
+        new = {k: v for k, v in setting.items() if k not in RESUME_IGNORES}
+        if old != new:
+            diff = sorted(k for k in old.keys() | new.keys() if old.get(k) != new.get(k))
+            raise OlsdError(f"{path}: --resume with a different setting ({', '.join(diff)}); "
+                            "use the same options or another --out")
+        report.setting = setting
+        return report
+
+    def absorb(self, other: Report) -> None:
+        """Add another report's frames and confusion matrices to this one (in memory; `save` writes)."""
+        self.frames += other.frames
+        self.confusion.matrix += other.confusion.matrix
+        for name, confusion in other.splits.items():
+            self.splits[name].matrix += confusion.matrix
 
     def done(self) -> set[int]:
         return {f["frame"] for f in self.frames}

@@ -35,7 +35,7 @@ def evaluate_reconstruction(model: GraphVAE, grids: Iterable[torch.Tensor], devi
         posterior, graphs = model.encode(grid)
         _sync(device)
         t1 = time.perf_counter()
-        decoded = model.decode(posterior.mean, graphs, known_depth=5)
+        decoded = model.decode(posterior.mean, graphs, known_depth=model.cfg.depth_stop)
         pred = model.to_grid(decoded, tuple(grid.shape))
         _sync(device)
         t2 = time.perf_counter()
