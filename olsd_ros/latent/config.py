@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import torch
 
-from olsd_ros.config import ConfigError, checked
+from olsd_ros.config import ConfigError, dataclass_from
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.latent.graphs import LATENT_DEPTH
@@ -51,11 +51,8 @@ class LatentConfig:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LatentConfig:
-        """From a YAML mapping (a list for channels); ConfigError on unknown keys."""
-        values = dict(checked(values, {f.name for f in fields(cls)}, "latent model"))
-        if "channels" in values:
-            values["channels"] = tuple(int(c) for c in values["channels"])
-        return cls(**values)
+        """From a YAML mapping (a list for channels); ConfigError on unknown keys or values of the wrong type."""
+        return dataclass_from(cls, values, "latent model")
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

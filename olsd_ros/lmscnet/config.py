@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
-from olsd_ros.config import ConfigError, checked
+from olsd_ros.config import ConfigError, dataclass_from
 from olsd_ros.lmscnet.model import LMSCNet
 
 Shape3 = tuple[int, int, int]
@@ -34,12 +34,8 @@ class LMSCNetConfig:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LMSCNetConfig:
-        """From a YAML mapping (lists for tuples); ConfigError on unknown keys."""
-        values = dict(checked(values, {f.name for f in fields(cls)}, "lmscnet model"))
-        for key in ("grid", "channels", "head_dilations"):
-            if key in values:
-                values[key] = tuple(int(v) for v in values[key])
-        return cls(**values)
+        """From a YAML mapping (lists for tuples); ConfigError on unknown keys or values of the wrong type."""
+        return dataclass_from(cls, values, "lmscnet model")
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

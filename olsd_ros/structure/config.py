@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
-from olsd_ros.config import ConfigError, checked
+from olsd_ros.config import ConfigError, dataclass_from
 from olsd_ros.diffusion import BETA_SCHEDULES, PREDICTION_TYPES, NoiseSchedule
 from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.structure.condition import FEATURES
@@ -52,14 +52,11 @@ class StructureConfig:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> StructureConfig:
-        """From a YAML mapping (lists for tuples); ConfigError on unknown keys."""
-        values = dict(checked(values, {f.name for f in fields(cls)}, "structure model"))
-        for key in ("channels", "coarse"):
-            if key in values:
-                values[key] = tuple(int(v) for v in values[key])
-        if "condition" in values:
-            values["condition"] = tuple(str(v) for v in values["condition"] or ())
-        return cls(**values)
+        """From a YAML mapping (lists for tuples); ConfigError on unknown keys or values of the wrong type."""
+        values = dict(values)
+        if values.get("condition") is None:
+            values.pop("condition", None)
+        return dataclass_from(cls, values, "structure model")
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from olsd_ros.config import ConfigError
+from olsd_ros.config import ConfigError, dataclass_from
 
 
 @dataclass
@@ -46,14 +46,6 @@ class TrainConfig:
         return d
 
 
-def _build(cls: type, values: dict[str, Any], where: str) -> Any:
-    known = {f.name for f in fields(cls)}
-    unknown = sorted(set(values) - known)
-    if unknown:
-        raise ConfigError(f"{where}: unknown key(s) {unknown}; known: {sorted(known)}")
-    return cls(**values)
-
-
 def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> TrainConfig:
     """Parse a YAML training config; `overrides` replace top-level keys (e.g. out, device)."""
     path = Path(path)
@@ -67,11 +59,9 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Tr
     if "stage" not in raw:
         raise ConfigError(f"{path}: missing 'stage' (vae, structure or latent)")
     train = raw.pop("train", {}) or {}
-    if "betas" in train:
-        train["betas"] = tuple(train["betas"])
     try:
-        cfg = _build(TrainConfig, raw, str(path))
-        cfg.train = _build(OptimConfig, train, f"{path}: train")
+        cfg = dataclass_from(TrainConfig, raw, str(path))
+        cfg.train = dataclass_from(OptimConfig, train, f"{path}: train")
     except TypeError as exc:
         raise ConfigError(f"{path}: {exc}") from None
     return cfg
