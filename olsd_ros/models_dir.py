@@ -9,9 +9,11 @@ from olsd_ros.errors import OlsdError
 
 STAGES = ("vae", "structure", "latent")
 
-COMPLETION_STEPS = 3
-"""DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): the
-fastest measured without a loss in held-out IoU / mIoU against 5-50 steps (docs/benchmark.md)."""
+COMPLETION_STEPS = 1
+"""DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): both
+conditional stages predict x0, and their one-step estimate is the completion; measured on 6 held-out kitti
+frames: 1 + 1 steps IoU / mIoU 58.0 / 13.9 in 0.89 s, 3 + 1 58.4 / 14.1, 3 + 3 58.7 / 14.9 in 1.36 s (the bench's
+steps sweep has what each further step buys); 1 + 1 is the setting within the 1 s budget."""
 MASK_MODES = ("occupied", "tristate")
 COMPLETION_MASK_MODE = "tristate"
 """What the scan pins in the shipped setting: hit voxels and ray-carved free voxels (projective carving,

@@ -3,6 +3,8 @@
 # trained on (scan, ground-truth latents) pairs; condition dropout keeps unconditional generation.
 #   olsd train latent --config olsd_ros/configs/latent_kitti_cond.yaml
 # The first run also builds the scan-condition caches (one pass of the front end over the training scans).
+# The shipped run was started for 6000 steps and stopped at 4500 for the session's time (exported with --resume
+# and this config): its learning rate followed the 6000-step cosine schedule up to step 4500.
 stage: latent
 spec: kitti
 seed: 0
@@ -36,7 +38,7 @@ model:
   cond_dropout: 0.1
   eval: {timesteps: [50, 250, 500, 750, 999], samples: 1, steps: 3}
 train:
-  steps: 6000
+  steps: 4500
   batch_size: 2
   lr: 0.0005
   weight_decay: 0.01

@@ -13,16 +13,27 @@ model:
   - 32
   - 16
   num_train_timesteps: 1000
-  beta_schedule: linear
+  beta_schedule: cosine
   beta_start: 0.0001
   beta_end: 0.02
-  prediction_type: epsilon
+  prediction_type: sample
   spacing: trailing
   clip: 1.0
+  condition:
+  - hit
+  - free
+  - unknown
+  - points
+  - fill
+  - fill_low
+  - column_min
+  - column_max
+  - height
+  cond_dropout: 0.15
 provenance:
-  steps: 1000
+  steps: 2500
   seed: 0
-  wall_time_s: 2110.6
+  wall_time_s: 2252.9
   world_size: 1
   device: cpu
   data:
@@ -43,7 +54,7 @@ provenance:
     - '11'
     augment: true
   train:
-    steps: 1000
+    steps: 2500
     batch_size: 4
     lr: 0.0005
     weight_decay: 0.01
@@ -53,15 +64,15 @@ provenance:
     warmup_steps: 100
     grad_clip: 1.0
     ema_decay: 0.995
-    num_workers: 1
-    eval_every: 400
-    ckpt_every: 250
+    num_workers: 0
+    eval_every: 250
+    ckpt_every: 100
     log_every: 25
-    eval_batches: 4
-  git_revision: b3ac1053ba11ab7104eafcdbd47408a44c87713c-dirty
+    eval_batches: 3
+  git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-14T03:47:39Z'
+  date: '2026-12-15T07:33:44Z'
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 32fd7378ac4cd194010a476a32a28289ff73a1c453760fbbcc44a003e351dcd7
+  sha256: d36521fb565b870aa20bdd59850012eb040363a3561156a476706481371edff4

@@ -3,8 +3,8 @@ spec: kitti
 model:
   latent_dim: 16
   channels:
-  - 32
-  - 64
+  - 48
+  - 96
   blocks_per_level: 1
   groups: 8
   dropout: 0.0
@@ -14,9 +14,11 @@ model:
   beta_schedule: linear
   beta_start: 0.0001
   beta_end: 0.02
-  prediction_type: epsilon
+  prediction_type: sample
   spacing: trailing
   clip: 4.0
+  cond_channels: 28
+  cond_dropout: 0.1
   scale:
     mean:
     - -0.010027417296744731
@@ -43,20 +45,24 @@ model:
     - 250
     - 500
     - 750
+    - 999
     samples: 1
-    steps: 10
+    steps: 3
 provenance:
-  steps: 1000
+  steps: 4500
   seed: 0
-  wall_time_s: 712.4
+  wall_time_s: 4880.3
   world_size: 1
   device: cpu
   data:
-    vae: runs/vae_kitti_long/model
+    vae: models/kitti/vae
     root: data/synth_kitti_train
     cache: runs/latent_cache_kitti_long_train
     val_root: data/synth_kitti_val
     val_cache: runs/latent_cache_kitti_long_val
+    segment: models/kitti/segment
+    condition: runs/latent_cond_kitti_train
+    val_condition: runs/latent_cond_kitti_val
     train_sequences:
     - '00'
     - '01'
@@ -69,48 +75,25 @@ provenance:
     - '01'
     - '02'
   train:
-    steps: 1000
+    steps: 4500
     batch_size: 2
     lr: 0.0005
     weight_decay: 0.01
     betas:
     - 0.9
     - 0.99
-    warmup_steps: 50
+    warmup_steps: 100
     grad_clip: 1.0
-    ema_decay: 0.99
+    ema_decay: 0.995
     num_workers: 0
-    eval_every: 200
-    ckpt_every: 100
-    log_every: 25
-    eval_batches: 4
-  git_revision: 980b3674d29cff62666b571edb94f72c790097a6-dirty
+    eval_every: 500
+    ckpt_every: 250
+    log_every: 50
+    eval_batches: 6
+  git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-15T04:50:15Z'
-  init_from:
-    dir: models/kitti/latent
-    sha256: aa5555a48cf0b5a34dce9d1ef4fbef26513bc0fe3680664fa25d1dc89f375a51
-    steps: 1500
-    wall_time_s: 2372.9
-    data:
-      vae: runs/vae_kitti/model
-      root: data/synth_kitti_train
-      cache: runs/latent_cache_kitti_train
-      val_root: data/synth_kitti_val
-      val_cache: runs/latent_cache_kitti_val
-      train_sequences:
-      - '00'
-      - '01'
-      - '02'
-      - '03'
-      - '04'
-      - '05'
-      val_sequences:
-      - '00'
-      - '01'
-      - '02'
-    init_from: null
+  date: '2026-12-15T07:44:21Z'
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 890c9d5bf934f650921257bd524f9d90f8a8feb0a5ec670230b90f08e38752e9
+  sha256: ed08d476f8cfeef12b28050a2ece7db128e66d142035563ede1aa33fe042bbc2
