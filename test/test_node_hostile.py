@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 from ros_helpers import PROFILE
-from test_node_process import STAMP, Probe, check_completed_map, node_process
+from test_node_process import STAMP, Probe, check_completed_map, running_node
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import semantickitti as sk
@@ -198,7 +198,7 @@ def test_hostile_clouds_are_rejected_with_reasons_and_the_node_keeps_serving(mod
                                                                              large_data_profile):
     cmd = [sys.executable, "-m", "olsd_ros.node.completion_node"]
     log = tmp_path / "node.log"
-    with node_process(cmd, models, DOMAIN_ID, log) as proc, hostile_probe(proc, log) as p:
+    with running_node(cmd, models, DOMAIN_ID, log) as proc, hostile_probe(proc, log) as p:
         reasons = {case.name: p.send_until_rejected(case) for case in CASES}
         for case in CASES:
             assert case.words in reasons[case.name], f"{case.name}: reason {reasons[case.name]!r}"
