@@ -4,7 +4,7 @@ call takes the model, the shape (or reference and mask), the step count and the 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import torch
 
@@ -27,6 +27,10 @@ class Sampler:
 
     def __post_init__(self) -> None:
         check_prediction_type(self.prediction_type)
+
+    def with_eta(self, eta: float) -> Sampler:
+        """This sampler with DDIM stochasticity `eta` (itself when it has it already)."""
+        return self if eta == self.eta else replace(self, eta=eta)
 
     def sample(self, model_fn: ModelFn, shape: Sequence[int], steps: int,
                generator: torch.Generator | None = None, device: torch.device | str = "cpu",

@@ -13,7 +13,6 @@ import torch
 
 from olsd_ros.checkpoint import CheckpointError, load_model, read_config
 from olsd_ros.diffusion import ModelFn, RePaint
-from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.latent.condition import node_condition
 from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
@@ -46,9 +45,6 @@ class LatentModel:
         self.unet = unet.to(self.device).eval().requires_grad_(False)
         self.config, self.scale, self.vae_sha256, self.spec = config, scale, vae_sha256, spec
         self.sampler = config.build_sampler()
-
-    def _sampler(self, eta: float) -> Sampler:
-        return self.sampler if eta == 0.0 else self.config.build_sampler(eta)
 
     @classmethod
     def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
@@ -96,7 +92,7 @@ class LatentModel:
         cells: the scans' condition float [B, K, cx, cy, cz] of a conditional model (None: unconditional)."""
         graphs = self._graphs(graphs)
         model_fn = as_model_fn(self.unet, graphs, self._condition(graphs, cells))
-        x = self._sampler(eta).sample(model_fn, self._shape(graphs), steps, generator, self.device, progress)
+        x = self.sampler.with_eta(eta).sample(model_fn, self._shape(graphs), steps, generator, self.device, progress)
         return self.scale.unscaled(x)
 
     @torch.inference_mode()
@@ -115,6 +111,6 @@ class LatentModel:
                              f"({shape[0]}, 1) for this graph")
         x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
         model_fn = as_model_fn(self.unet, graphs, self._condition(graphs, cells))
-        x = self._sampler(eta).masked(model_fn, self.scale.scaled(x_ref), mask, steps, repaint, shape, generator,
-                                        progress)
+        sampler = self.sampler.with_eta(eta)
+        x = sampler.masked(model_fn, self.scale.scaled(x_ref), mask, steps, repaint, shape, generator, progress)
         return torch.where(mask > 0, x_ref, self.scale.unscaled(x))

@@ -8,7 +8,6 @@ import torch
 
 from olsd_ros.checkpoint import load_model
 from olsd_ros.diffusion import ModelFn, RePaint
-from olsd_ros.diffusion.sampler import Sampler
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.unet import StructureUNet
 
@@ -46,9 +45,6 @@ class StructureModel:
         self.config, self.spec = config, spec
         self.sampler = config.build_sampler()
 
-    def _sampler(self, eta: float) -> Sampler:
-        return self.sampler if eta == 0.0 else self.config.build_sampler(eta)
-
     @classmethod
     def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
                         spec: str | None = None) -> StructureModel:
@@ -67,7 +63,7 @@ class StructureModel:
     def generate(self, batch: int = 1, steps: int = 20, generator: torch.Generator | None = None, eta: float = 0.0,
                  progress: bool = False) -> torch.Tensor:
         """bool [batch, X, Y, Z]: unconditional split grids from `steps` DDIM steps."""
-        x = self._sampler(eta).sample(as_model_fn(self.unet), (batch, *self.shape), steps, generator,
+        x = self.sampler.with_eta(eta).sample(as_model_fn(self.unet), (batch, *self.shape), steps, generator,
                                                   self.device, progress)
         return x[:, 0] > 0
 
@@ -94,7 +90,7 @@ class StructureModel:
         model_fn = as_model_fn(self.unet, cond, guidance)
         b = (x_ref if x_ref is not None else cond).shape[0]
         shape = (batch or b, *self.shape)
-        sampler = self._sampler(eta)
+        sampler = self.sampler.with_eta(eta)
         if mask is None:
             x = sampler.sample(model_fn, shape, steps, generator, self.device, progress)
         else:
