@@ -39,6 +39,7 @@ setup(
         "matplotlib>=3.7",
         "safetensors>=0.4",
         "rosbags>=0.10",
+        "mcap>=1.1",  # stream reading of truncated .mcap files (rosbags needs their index)
         "torch>=2.3",
     ],
     extras_require={"test": ["pytest>=8", "hypothesis>=6", "ruff>=0.5", "diffusers>=0.30"]},

@@ -124,7 +124,8 @@ def test_indoor_preset(tmp_path):
 
 
 @pytest.mark.parametrize("argv", [["--preset", "outdoor"], ["--frames", "0"], ["--sequences", "0"],
-                                  ["--seed", "-1"], ["--gt-every", "0"]])
+                                  ["--seed", "-1"], ["--gt-every", "0"],
+                                  ["--first", "99", "--sequences", "2"], ["--first", "-1"]])
 def test_bad_arguments_are_reported(tmp_path, argv, capsys):
     assert main(["synth", "--out", str(tmp_path), "--no-progress", *argv]) == 2
     assert "error" in capsys.readouterr().err
@@ -144,3 +145,13 @@ def test_existing_sequence_is_kept_and_failures_leave_nothing(tmp_path, monkeypa
     with pytest.raises(RuntimeError):
         synthesize_sequence(tmp_path / "fresh", 0, opts=opts, progress=False)
     assert list((tmp_path / "fresh" / "sequences").iterdir()) == []
+
+
+def test_first_index_writes_the_same_sequence_as_a_full_run(tmp_path):
+    opts = SynthOptions("kitti", frames=1, lidar=hdl64e(columns=90))
+    full = synthesize(tmp_path / "full", 4, 2, opts, progress=False)
+    (tail,) = synthesize(tmp_path / "tail", 4, 1, opts, progress=False, first=1)
+    assert tail.name == "01" and not (tmp_path / "tail" / "sequences" / "00").exists()
+    files = sorted(p.relative_to(full[1]) for p in full[1].rglob("*") if p.is_file())
+    assert files and all((full[1] / f).read_bytes() == (tail / f).read_bytes() for f in files)
+    assert (full[0] / "velodyne" / "000000.bin").read_bytes() != (tail / "velodyne" / "000000.bin").read_bytes()

@@ -1,4 +1,5 @@
-"""`olsd synth --preset {kitti,indoor} --seed S --sequences N --frames F --out DIR`: synthetic SemanticKITTI data."""
+"""`olsd synth --preset {kitti,indoor} --seed S --sequences N [--first I] --frames F --out DIR`: synthetic
+SemanticKITTI data."""
 
 from __future__ import annotations
 
@@ -10,6 +11,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--preset", default="kitti", help="scene preset: kitti (streets, HDL-64E-like) or indoor (rooms)")
     p.add_argument("--seed", type=int, default=0, help="seed; the same seed gives bit-identical files")
     p.add_argument("--sequences", type=int, default=1, help="number of sequences, written as 00, 01, ...")
+    p.add_argument("--first", type=int, default=0,
+                   help="index of the first sequence (extends a dataset: --first 6 --sequences 4 writes 06..09)")
     p.add_argument("--frames", type=int, default=50, help="frames per sequence (10 Hz)")
     p.add_argument("--gt-every", type=int, default=5, help="write ground-truth voxels every n-th frame")
     p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
@@ -22,7 +25,8 @@ def run(args: argparse.Namespace) -> int:
     from olsd_ros.synth.writer import SynthOptions, synthesize
 
     opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every)
-    folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress)
+    folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress,
+                         args.first)
     for folder in folders:
         print(folder)
     return 0

@@ -156,7 +156,6 @@ def _open_bag(path: str | os.PathLike) -> Iterator[Any]:
 
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
-MCAP_SCHEMA, MCAP_CHANNEL, MCAP_MESSAGE, MCAP_CHUNK = 0x03, 0x04, 0x05, 0x06
 
 
 def _truncated_mcap(path: Path) -> Path | None:
@@ -171,48 +170,33 @@ def _truncated_mcap(path: Path) -> Path | None:
     return files[0] if head == MCAP_MAGIC and tail != MCAP_MAGIC else None
 
 
-def _mcap_records(buf: bytes, pos: int) -> Iterator[tuple[int, bytes]]:
-    """(opcode, content) of the complete MCAP records in `buf` from byte `pos`, chunks opened; stops at a cut."""
-    from rosbags.rosbag2.storage_mcap import decompress
-
-    while pos + 9 <= len(buf):
-        op, size = struct.unpack_from("<BQ", buf, pos)
-        content, pos = buf[pos + 9: pos + 9 + size], pos + 9 + size
-        if pos > len(buf):
-            return
-        if op != MCAP_CHUNK:
-            yield op, content
-            continue
-        _, _, raw_size, crc = struct.unpack_from("<QQQI", content, 0)
-        compression, at = _mcap_string(content, 28)
-        (packed,) = struct.unpack_from("<Q", content, at)
-        yield from _mcap_records(decompress(content[at + 8: at + 8 + packed], compression, raw_size, crc), 0)
-
-
-def _mcap_string(buf: bytes, pos: int) -> tuple[str, int]:
-    (n,) = struct.unpack_from("<I", buf, pos)
-    return buf[pos + 4: pos + 4 + n].decode(), pos + 4 + n
-
-
-def _salvaged_messages(path: Path, mcap: Path, topic: str | None) -> Iterator[tuple[str, Any]]:
-    """(topic, message) of the PointCloud2s in the complete records of a truncated .mcap, in file order.
+def _salvaged_messages(path: Path, mcap_file: Path, topic: str | None) -> Iterator[tuple[str, Any]]:
+    """(topic, message) of the PointCloud2s in the complete records of a truncated .mcap, in file order: the
+    `mcap` package's stream reader (no index needed) up to the cut.
 
     topic None: the first PointCloud2 topic met. Raises DataFormatError at a corrupt record.
     """
+    from mcap.exceptions import EndOfFile, McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+    from zstandard import ZstdError
+
     typestore, schemas, channels = rm.typestore(), {}, {}
     try:
-        for op, content in _mcap_records(mcap.read_bytes(), len(MCAP_MAGIC)):
-            if op == MCAP_SCHEMA:
-                schemas[struct.unpack_from("<H", content)[0]] = _mcap_string(content, 2)[0]
-            elif op == MCAP_CHANNEL:
-                cid, sid = struct.unpack_from("<HH", content)
-                channels[cid] = (_mcap_string(content, 4)[0], schemas.get(sid))
-            elif op == MCAP_MESSAGE:
-                name, msgtype = channels.get(struct.unpack_from("<H", content)[0], (None, None))
-                topic = name if topic is None and msgtype == CLOUD_TYPE else topic
-                if name == topic and msgtype == CLOUD_TYPE:
-                    yield name, typestore.deserialize_cdr(content[22:], msgtype)
-    except _rosbags_errors() as exc:
+        with open(mcap_file, "rb") as f:
+            for record in StreamReader(f).records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record.name
+                elif isinstance(record, Channel):
+                    channels[record.id] = (record.topic, schemas.get(record.schema_id))
+                elif isinstance(record, Message):
+                    name, msgtype = channels.get(record.channel_id, (None, None))
+                    topic = name if topic is None and msgtype == CLOUD_TYPE else topic
+                    if name == topic and msgtype == CLOUD_TYPE:
+                        yield name, typestore.deserialize_cdr(record.data, msgtype)
+    except EndOfFile:
+        return  # the cut: every complete record before it was read
+    except (McapError, ZstdError, RuntimeError, *_rosbags_errors()) as exc:  # lz4: RuntimeError
         raise _corrupt(path, exc) from None
 
 

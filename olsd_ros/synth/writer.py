@@ -152,15 +152,17 @@ def synthesize_sequence(out: str | Path, seed: int, index: int = 0, opts: SynthO
 
 
 def synthesize(out: str | Path, seed: int, sequences: int, opts: SynthOptions | None = None,
-               overwrite: bool = False, progress: bool = True) -> list[Path]:
-    """Write sequences 00..N-1 under OUT/sequences; SynthError on bad arguments before anything is written."""
+               overwrite: bool = False, progress: bool = True, first: int = 0) -> list[Path]:
+    """Write sequences FIRST..FIRST+N-1 under OUT/sequences (each drawn from (seed, index), so a dataset can be
+    extended or written by several processes); SynthError on bad arguments before anything is written."""
     opts = opts or SynthOptions()
     opts.check()
-    if not 1 <= sequences <= 100:
-        raise SynthError(f"sequences must be in 1..100, got {sequences}")
+    if not 1 <= sequences or not 0 <= first or first + sequences > 100:
+        raise SynthError(f"sequence indices must lie in 0..99, got first {first}, sequences {sequences}")
     if seed < 0:
         raise SynthError(f"seed must be >= 0, got {seed}")
-    taken = [Path(out) / "sequences" / f"{i:02d}" for i in range(sequences)]
+    indices = range(first, first + sequences)
+    taken = [Path(out) / "sequences" / f"{i:02d}" for i in indices]
     if not overwrite and any(p.exists() for p in taken):
         raise SynthError(f"{next(p for p in taken if p.exists())} exists; choose another --out or pass --overwrite")
-    return [synthesize_sequence(out, seed, i, opts, overwrite, progress)[0] for i in range(sequences)]
+    return [synthesize_sequence(out, seed, i, opts, overwrite, progress)[0] for i in indices]
