@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 import torch
 import yaml
+from rescoring import rescored
 
 from olsd_ros.bench import jobs as J
 from olsd_ros.bench.config import BenchConfigError, load_bench_config
@@ -58,7 +59,12 @@ def test_rows_tables_and_pictures(first_run):
         assert r["exit_codes"] == [0] and not r["missing_jobs"], name
         assert r["peak_rss_mib"] > 50  # a python + numpy child at least
         assert r["frames"] == (1 if name.startswith("steps") else 2) and r["failed"] == 0
-        assert 0.0 <= r["iou"] <= 1.0 and (r["miou"] is None) == (name == "scan alone")
+        assert (r["miou"] is None) == (name == "scan alone")
+        job = out / "jobs" / "kitti" / J._slug(name) / "00"
+        frames = [f["frame"] for f in json.loads((job / "report.json").read_text())["frames"]]
+        _, iou, miou = rescored(job, out.parent / "data" / "sequences" / "00", frames, r["miou"] is not None)
+        assert r["iou"] == pytest.approx(iou, abs=1e-9) and 0.0 < iou < 1.0, name
+        assert r["miou"] is None or r["miou"] == pytest.approx(miou, abs=1e-9), name
     assert rows["oracle labels: scan+labels"]["precision"] == pytest.approx(1.0)  # the scan's voxels are in its GT
     assert rows["scan alone"]["iou"] == pytest.approx(rows["oracle labels: scan+labels"]["iou"])  # same voxels
     # what the scan saw: olsd keeps every hit, so it recalls all of the scan's own voxels and more

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rescoring import rescored
 
 from olsd_ros.cli import eval as eval_cli
 from olsd_ros.data.bags import read_clouds, write_kitti_bag
@@ -76,13 +77,16 @@ def test_report_results_bag_and_pngs(full_run, seq):
     assert 0 < summary["observed"]["voxels"] < scored
     assert [f["frame"] for f in report["frames"]] == GT_FRAMES
     assert summary["frames"] == summary["completed"] == summary["scored"] == 2 and summary["failed"] == 0
-    assert 0.0 <= summary["iou"] <= 1.0 and 0.0 <= summary["miou"] <= 1.0
+    per_frame, iou, miou = rescored(out, seq, GT_FRAMES)
+    assert summary["iou"] == pytest.approx(iou, abs=1e-9) and summary["miou"] == pytest.approx(miou, abs=1e-9)
+    assert 0.0 < iou < 1.0 and 0.0 < miou
     assert set(summary["per_class_iou"]) == set(KITTI.taxonomy.class_names[1:])
     assert {"voxelize", "structure", "graph", "latent", "decode", "total", "read", "score"} <= set(
         summary["stages_ms"])
     assert summary["latency_ms"]["median"] <= summary["latency_ms"]["p90"]
-    for frame in report["frames"]:
-        assert frame["status"] == "completed" and frame["reason"] is None and 0.0 <= frame["iou"] <= 1.0
+    for frame, expected in zip(report["frames"], per_frame, strict=True):
+        assert frame["status"] == "completed" and frame["reason"] is None
+        assert frame["iou"] == pytest.approx(expected, abs=1e-9)
     assert np.asarray(report["confusion"]).sum() > 0
     stamps = [f["stamp_ns"] for f in report["frames"]]
     assert bag_messages(out / "results") == {MAP_TOPIC: stamps, MARKERS_TOPIC: stamps}
@@ -124,11 +128,13 @@ def test_scan_baseline_with_and_without_labels(seq, kitti_seq, tmp_path, capsys)
     table = capsys.readouterr().out
     assert "IoU (completion) %" in table and "no semantics: IoU only" in table
     occ = json.loads((tmp_path / "occ" / "report.json").read_text())["summary"]
-    assert occ["miou"] is None and occ["per_class_iou"] is None and 0.0 < occ["iou"] <= 1.0
+    assert occ["miou"] is None and occ["per_class_iou"] is None
+    assert occ["iou"] == pytest.approx(rescored(tmp_path / "occ", seq, GT_FRAMES, semantic=False)[1], abs=1e-9)
     assert occ["precision"] > 0.95  # every hit voxel of the scan is occupied in the truth: frames line up
     assert run_cli([str(seq), "--method", "scan", "--use-labels", "--out", str(tmp_path / "sem"), "--quiet"]) == 0
     sem = json.loads((tmp_path / "sem" / "report.json").read_text())["summary"]
-    assert 0.0 < sem["miou"] <= 1.0 and sem["frames"] == 2 and sem["setting"]["model"] is None
+    assert sem["miou"] == pytest.approx(rescored(tmp_path / "sem", seq, GT_FRAMES)[2], abs=1e-9) and sem["miou"] > 0
+    assert sem["frames"] == 2 and sem["setting"]["model"] is None
     assert "IoU building %" in capsys.readouterr().out
     with pytest.raises(OlsdError, match="--method lmscnet needs --model DIR"):
         run_cli([str(seq), "--method", "lmscnet", "--out", str(tmp_path / "lms")])

@@ -9,6 +9,7 @@ import pytest
 import torch
 import torch.nn.functional as F
 import yaml
+from rescoring import rescored
 from toy_scenes import toy_grid
 
 from olsd_ros.cli.main import main
@@ -172,7 +173,8 @@ def test_train_export_and_eval_through_the_cli(data_root, tmp_path, capsys):
     assert main(argv) == 0
     summary = json.loads((out / "report.json").read_text())["summary"]
     assert summary["scored"] == 2 and summary["failed"] == 0
-    assert 0.0 <= summary["iou"] <= 1.0 and 0.0 <= summary["miou"] <= 1.0
+    _, iou, miou = rescored(out, seq, [f["frame"] for f in json.loads((out / "report.json").read_text())["frames"]])
+    assert summary["iou"] == pytest.approx(iou, abs=1e-9) and summary["miou"] == pytest.approx(miou, abs=1e-9)
     assert summary["setting"]["method"] == "lmscnet" and summary["setting"]["model"] == str(model_dir.resolve())
     assert "network" in summary["stages_ms"]
 
