@@ -152,10 +152,13 @@ def test_config_errors(data_root, tmp_path):
 def test_train_export_and_eval_through_the_cli(data_root, tmp_path, capsys):
     torch.set_num_threads(1)
     config = tiny_config(data_root, tmp_path)
+    cfg = yaml.safe_load(config.read_text())
+    cfg["train"]["eval_batches"] = 2  # both frames of sequence 01: the last evaluation scores what `olsd eval` does
+    config.write_text(yaml.safe_dump(cfg))
     assert main(["train", "lmscnet", "--config", str(config), "--no-progress"]) == 0
     records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
     evals = [r for r in records if "val/miou" in r]
-    assert [r["step"] for r in evals] == [2, 4] and all(0.0 <= r["val/iou_completion"] <= 1.0 for r in evals)
+    assert [r["step"] for r in evals] == [2, 4]
     model_dir = tmp_path / "run" / "model"
     meta = yaml.safe_load((model_dir / "config.yaml").read_text())
     assert meta["stage"] == "lmscnet" and meta["spec"] == "kitti" and meta["provenance"]["steps"] == 4
@@ -175,6 +178,9 @@ def test_train_export_and_eval_through_the_cli(data_root, tmp_path, capsys):
     assert summary["scored"] == 2 and summary["failed"] == 0
     _, iou, miou = rescored(out, seq, [f["frame"] for f in json.loads((out / "report.json").read_text())["frames"]])
     assert summary["iou"] == pytest.approx(iou, abs=1e-9) and summary["miou"] == pytest.approx(miou, abs=1e-9)
+    # the exported weights are the evaluated ones: training's last validation = `olsd eval` of the same frames
+    assert evals[-1]["val/iou_completion"] == pytest.approx(iou, abs=1e-6)
+    assert evals[-1]["val/miou"] == pytest.approx(miou, abs=1e-6)
     assert summary["setting"]["method"] == "lmscnet" and summary["setting"]["model"] == str(model_dir.resolve())
     assert "network" in summary["stages_ms"]
 
