@@ -36,7 +36,7 @@ model:
   cond_dropout: 0.1
   eval: {timesteps: [50, 250, 500, 750, 999], samples: 1, steps: 3}
 train:
-  steps: 5000
+  steps: 4000
   batch_size: 2
   lr: 0.0003
   weight_decay: 0.01
