@@ -11,6 +11,7 @@ from olsd_ros.data import bags
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.data.sequence import write_sequence_meta
 from olsd_ros.errors import DataFormatError, OlsdError
+from olsd_ros.transforms import matrix_to_quaternion, quaternion_to_matrix
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*nominal axis permutation:UserWarning")
 
@@ -127,9 +128,9 @@ def test_quaternion_round_trip():
     for _ in range(50):
         q = rng.normal(size=4)
         q = q / np.linalg.norm(q) * np.sign(q[3])
-        m = bags.quaternion_to_matrix([1.0, 2.0, 3.0], q)
+        m = quaternion_to_matrix([1.0, 2.0, 3.0], q)
         np.testing.assert_allclose(m[:3, :3] @ m[:3, :3].T, np.eye(3), atol=1e-12)
-        np.testing.assert_allclose(bags.matrix_to_quaternion(m), q, atol=1e-12)
+        np.testing.assert_allclose(matrix_to_quaternion(m), q, atol=1e-12)
 
 
 def tiny_sequence(root: Path, n: int = 3, labels: bool = True) -> Path:

@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 
 from olsd_ros.errors import OlsdError
+from olsd_ros.fusion.pose_buffer import PoseBuffer
 from olsd_ros.fusion.pose_gate import FUSE, RESET, SKIP, PoseGate, rigid
 from olsd_ros.fusion.voxel_map import FusedMap, FusionConfig
 from olsd_ros.grid.carving import FREE, OCCUPIED, UNKNOWN
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
+from olsd_ros.transforms import offset_matrix
 
 KITTI = get_spec("kitti")
 SMALL = FusionConfig(size=(128, 128, 40), recentre_m=10.0)  # 25.6 m: light tests
@@ -154,3 +156,18 @@ def test_pose_gate_skips_backwards_and_broken_poses_and_resets_at_a_teleport():
     scaled[3, 3] = 1
     assert gate.check(2 * 10**9, scaled).action == SKIP and not rigid(scaled)
     assert rigid(yaw_pose(1.0, (3, 4, 5))) and not rigid(np.full((4, 4), np.inf))
+
+
+def test_pose_buffer_interpolates_inside_and_refuses_outside_or_across_a_gap():
+    buf = PoseBuffer(capacity=3, max_gap_s=0.5)
+    assert buf.pose_at(0)[1] == "no odometry received yet"
+    buf.add(2 * 10**8, yaw_pose(0.2, (2.0, 0.0, 0.0)))
+    buf.add(0, yaw_pose(0.0))  # out of order: inserted
+    mid, why = buf.pose_at(10**8)
+    assert why == "" and np.allclose(mid, yaw_pose(0.1, (1.0, 0.0, 0.0)))
+    assert "outside the odometry" in buf.pose_at(3 * 10**8)[1]
+    buf.add(10**9, yaw_pose(0.2, (2.0, 0.0, 0.0)))
+    assert "gap of 0.80 s" in buf.pose_at(5 * 10**8)[1]
+    buf.add(12 * 10**8, yaw_pose(0.0))
+    assert len(buf) == 3 and "outside" in buf.pose_at(10**8)[1]  # the oldest was dropped
+    np.testing.assert_allclose(offset_matrix((1, 2, 3, 0, 0, np.pi / 2)), yaw_pose(np.pi / 2, (1, 2, 3)), atol=1e-12)

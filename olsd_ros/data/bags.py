@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
 
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import rosbag_messages as rm
@@ -27,26 +26,12 @@ from olsd_ros.data.atomic import atomic_dir
 from olsd_ros.data.rosbag_messages import CLOUD_TYPE, TF_TYPE
 from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
+from olsd_ros.transforms import interpolate_pose, matrix_to_quaternion, quaternion_to_matrix
 
 KITTI_EPOCH_NS = 1_317_600_000 * 10**9
 """Default stamp of times.txt t = 0: 2011-10-03 00:00:00 UTC (KITTI odometry 00 was recorded that day)."""
 
 STORAGES = ("mcap", "sqlite3")
-
-
-def matrix_to_quaternion(matrix: np.ndarray) -> np.ndarray:
-    """Unit quaternion (x, y, z, w), w >= 0, of the rotation of a [4, 4] or [3, 3] matrix (scipy, nearest rotation
-    for a slightly non-orthogonal one)."""
-    q = Rotation.from_matrix(np.asarray(matrix, dtype=np.float64)[:3, :3]).as_quat()
-    return q if q[3] >= 0 else -q
-
-
-def quaternion_to_matrix(translation: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
-    """[4, 4] transform from a translation (x, y, z) in m and a quaternion (x, y, z, w), normalised by scipy."""
-    out = np.eye(4)
-    out[:3, :3] = Rotation.from_quat(np.asarray(quaternion, dtype=np.float64)).as_matrix()
-    out[:3, 3] = translation
-    return out
 
 
 @contextmanager
@@ -309,12 +294,11 @@ class Trajectory:
             span = f"{stamps[0]}..{stamps[-1]} ns" if len(stamps) else "no stamps"
             raise DataFormatError(f"TF {self.parent} -> {self.child}: no pose at {stamp_ns} ns (TF covers {span})")
         i = int(np.clip(np.searchsorted(stamps, stamp_ns, side="right") - 1, 0, max(len(stamps) - 2, 0)))
+        pose = quaternion_to_matrix(self.translations[i], self.quaternions[i])
         if len(stamps) == 1 or stamps[i] == stamp_ns:
-            return quaternion_to_matrix(self.translations[i], self.quaternions[i])
-        a = (stamp_ns - stamps[i]) / (stamps[i + 1] - stamps[i])
-        translation = (1 - a) * self.translations[i] + a * self.translations[i + 1]
-        rotation = Slerp([0.0, 1.0], Rotation.from_quat(self.quaternions[i:i + 2]))([a])[0]
-        return quaternion_to_matrix(translation, rotation.as_quat())
+            return pose
+        after = quaternion_to_matrix(self.translations[i + 1], self.quaternions[i + 1])
+        return interpolate_pose(pose, after, (stamp_ns - stamps[i]) / (stamps[i + 1] - stamps[i]))
 
 
 def read_trajectory(path: str | os.PathLike, parent: str = "odom", child: str = "velodyne") -> Trajectory:
