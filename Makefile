@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 ROS_WHEELS := ros-jazzy-rclpy ros-jazzy-sensor-msgs ros-jazzy-visualization-msgs \
-	ros-jazzy-std-msgs ros-jazzy-std-srvs ros-jazzy-diagnostic-msgs \
+	ros-jazzy-std-msgs ros-jazzy-std-srvs ros-jazzy-diagnostic-msgs ros-jazzy-nav-msgs \
 	ros-jazzy-rmw-fastrtps-cpp ros-jazzy-ament-package colcon-common-extensions
 DEMO_OUT ?= demo_out
 export FASTRTPS_DEFAULT_PROFILES_FILE := $(CURDIR)/launch_configs/fastdds_large_data.xml

@@ -20,3 +20,13 @@ completion_node:
     marker_rate_hz: 1.0        # (0, 100] most marker arrays per second
     publish_observed: false    # also publish ~/observed (the voxelized input)
     queue_size: 1              # read-only; 1..16 scans waiting for inference (oldest dropped)
+    num_samples: 1             # 1..8 completions per scan; > 1: their agreement is the `confidence` field
+    fuse: true                 # read-only; fuse completions into ~/fused_map (a sliding window in odom_frame)
+    odom_frame: odom           # read-only; fixed frame of the fused map
+    pose_source: auto          # read-only; tf, odom (nav_msgs/Odometry on ~/odom); auto = tf if tf2_ros is there
+    sensor_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # read-only; odom source: x y z roll pitch yaw of the cloud's
+                               # frame in the odometry's child frame (zeros: the odometry is the sensor's)
+    fused_size_m: 128.0        # read-only; square window of the fused map around the sensor (m)
+    fused_height_m: 8.0        # read-only; its height (m), from 2.6 m below the sensor
+    fused_voxel: 0.2           # read-only; its voxel edge (m)
+    fused_rate_hz: 1.0         # (0, 50] most ~/fused_map and ~/fused_markers messages per second

@@ -48,6 +48,8 @@ class FakeCompletion:
     grid: np.ndarray
     observed: np.ndarray
     timings_ms: dict[str, float]
+    uncertainty: np.ndarray | None = None
+    visibility: np.ndarray | None = None
 
 
 class EchoPipeline:
@@ -293,6 +295,7 @@ class Harness:
 
     def __init__(self, context) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
+        from nav_msgs.msg import Odometry
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.node import Node
         from rclpy.qos import qos_profile_sensor_data
@@ -306,8 +309,10 @@ class Harness:
         self.node = CompletionNode(lambda model_dir, device: self.pipeline, context=context, namespace=NAMESPACE)
         self.client = Node("olsd_test_client", context=context, namespace=NAMESPACE)
         prefix = f"{NAMESPACE}/completion_node"
-        self.clouds, self.markers, self.diagnostics = [], [], []
+        self.clouds, self.markers, self.diagnostics, self.fused = [], [], [], []
         self.publisher = self.client.create_publisher(PointCloud2, f"{NAMESPACE}/cloud_in", qos_profile_sensor_data)
+        self.odom = self.client.create_publisher(Odometry, f"{prefix}/odom", 50)
+        self.client.create_subscription(PointCloud2, f"{prefix}/fused_map", self.fused.append, LATCHED)
         self.client.create_subscription(PointCloud2, f"{prefix}/completed_map", self.clouds.append, LATCHED)
         self.client.create_subscription(MarkerArray, f"{prefix}/semantic_markers", self.markers.append, LATCHED)
         self.client.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
@@ -441,6 +446,52 @@ def test_reset_clears_outputs_and_counters(harness):
                                   for m in harness.markers[n_markers:]))
     assert wait_until(lambda: harness.last_values().get("scans processed") == "0", timeout=5)
     assert harness.last_values()["rejected"] == "0" and harness.last_values()["queue drops"] == "0"
+
+
+def odometry(sec: float, x: float, frame: str = "odom"):
+    from nav_msgs.msg import Odometry
+
+    msg = Odometry()
+    msg.header.frame_id, msg.child_frame_id = frame, "velodyne"
+    msg.header.stamp.sec, msg.header.stamp.nanosec = int(sec), int(round((sec % 1) * 1e9))
+    msg.pose.pose.position.x = x
+    msg.pose.pose.orientation.w = 1.0
+    return msg
+
+
+def test_fused_map_in_the_odom_frame_from_odometry_and_what_has_no_pose(harness):
+    from std_srvs.srv import Empty
+
+    for t in np.arange(499.0, 501.01, 0.1):  # the sensor drives along x at 2 m/s
+        harness.odom.publish(odometry(t, 2.0 * (t - 499.0)))
+    assert wait_until(lambda: len(harness.node.poses.buffer) >= 21)
+    cloud = valid_cloud()
+    n_fused = len(harness.fused)
+    harness.send_until(ros_cloud(cloud, "velodyne", 500), lambda: harness.answer(500) is not None)
+    assert wait_until(lambda: any(m.width > 0 for m in harness.fused[n_fused:]), timeout=10)
+    fused = next(m for m in harness.fused[n_fused:] if m.width > 0)
+    assert fused.header.frame_id == "odom"
+    assert [f.name for f in fused.fields] == ["x", "y", "z", "label", "rgb", "confidence"]
+    rows = pc2.cloud_to_structured(fused)[0]
+    expected = EchoPipeline().complete(*_prepared(ros_cloud(cloud, "velodyne", 500))).grid
+    centres = KITTI.voxel_centers(np.argwhere(expected)) + np.float32([2.0, 0.0, 0.0])  # pose at 500 s: x = 2 m
+    got = np.column_stack([rows["x"], rows["y"], rows["z"]])
+    assert len(got) == len(centres)
+    np.testing.assert_allclose(got[np.lexsort(got.T[::-1])], centres[np.lexsort(centres.T[::-1])], atol=1e-4)
+    assert (rows["label"] == BUILDING).all() and ((rows["confidence"] > 0) & (rows["confidence"] < 1)).all()
+
+    harness.send_until(ros_cloud(cloud, "velodyne", 600), lambda: harness.answer(600) is not None)  # no odometry
+    assert wait_until(lambda: int(harness.last_values().get("fusion skipped (no pose)", 0)) >= 1, timeout=5)
+    assert "outside the odometry received" in harness.last_values()["last fusion issue"]
+    harness.odom.publish(odometry(601.0, 0.0, frame="map"))
+    assert wait_until(lambda: harness.node.poses.rejected >= 1)
+    assert wait_until(lambda: int(harness.last_values().get("odometry messages ignored", 0)) >= 1, timeout=5)
+
+    n_fused = len(harness.fused)
+    future = harness.reset_client.call_async(Empty.Request())
+    assert wait_until(future.done)
+    assert wait_until(lambda: any(m.width == 0 for m in harness.fused[n_fused:]))
+    assert wait_until(lambda: harness.last_values().get("fused scans") == "0", timeout=5)
 
 
 def test_bad_start_up_parameters_and_wrong_models_fail_fast(ros_context):

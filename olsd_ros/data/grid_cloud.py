@@ -28,14 +28,26 @@ def occupied_voxels(grid: np.ndarray, spec: SceneSpec) -> tuple[np.ndarray, np.n
     return spec.voxel_centers(index), grid[tuple(index.T)]
 
 
-def grid_cloud(grid: np.ndarray, spec: SceneSpec) -> pc2.PointCloud:
-    """x, y, z float32 voxel centres, `label` uint32 learning id, `rgb` packed float32 taxonomy colour."""
+def grid_cloud(grid: np.ndarray, spec: SceneSpec, confidence: np.ndarray | None = None) -> pc2.PointCloud:
+    """x, y, z float32 voxel centres, `label` uint32 learning id, `rgb` packed float32 taxonomy colour, and with
+    `confidence` (float [X, Y, Z] in [0, 1]) a float32 `confidence` field."""
     centers, ids = occupied_voxels(grid, spec)
-    return pc2.pack_columns([
+    conf = None if confidence is None else confidence[tuple(np.argwhere(grid).T)]
+    return voxel_cloud(centers, ids, spec, conf)
+
+
+def voxel_cloud(centers: np.ndarray, ids: np.ndarray, spec: SceneSpec,
+                confidence: np.ndarray | None = None) -> pc2.PointCloud:
+    """The cloud of voxels given by centres float32 [M, 3] (m), learning ids uint8 [M] and optional confidence
+    float [M]: fields x, y, z, label, rgb (, confidence)."""
+    columns = [
         pc2.Column("x", centers[:, 0], pc2.FLOAT32), pc2.Column("y", centers[:, 1], pc2.FLOAT32),
         pc2.Column("z", centers[:, 2], pc2.FLOAT32), pc2.Column("label", ids.astype(np.uint32), pc2.UINT32),
         pc2.Column("rgb", pc2.pack_rgb(spec.taxonomy.color_of(ids)), pc2.FLOAT32),
-    ])
+    ]
+    if confidence is not None:
+        columns.append(pc2.Column("confidence", np.asarray(confidence, np.float32), pc2.FLOAT32))
+    return pc2.pack_columns(columns)
 
 
 @dataclass(frozen=True)
@@ -50,7 +62,11 @@ class ClassVoxels:
 
 def class_voxels(grid: np.ndarray, spec: SceneSpec) -> list[ClassVoxels]:
     """One entry per class present in the grid, by learning id (what one CUBE_LIST marker each draws)."""
-    centers, ids = occupied_voxels(grid, spec)
+    return grouped_voxels(*occupied_voxels(grid, spec), spec)
+
+
+def grouped_voxels(centers: np.ndarray, ids: np.ndarray, spec: SceneSpec) -> list[ClassVoxels]:
+    """Voxel centres float32 [M, 3] with learning ids uint8 [M], grouped by class (by learning id)."""
     out = []
     for learning_id in np.unique(ids).tolist():
         r, g, b = (spec.taxonomy.color_of(np.uint8(learning_id)) / 255.0).tolist()

@@ -6,7 +6,12 @@ A thin rclpy layer over the core library, in the style of octomap_server / nvblo
   and a worker thread runs the pipeline, so the executor never blocks;
 - publishes `~/completed_map` (PointCloud2 x, y, z, label, rgb), `~/semantic_markers` (MarkerArray, only
   while subscribed, at most `marker_rate_hz`) and optionally `~/observed`, all latched; `/diagnostics` at 1 Hz;
-- `~/reset` (std_srvs/Empty) clears the outputs, the queue and the counters.
+- with `fuse` (default), merges each completion into a bounded sliding-window semantic map in `odom_frame`
+  (olsd_ros.fusion; poses from TF or `~/odom`, see node/poses.py), published as `~/fused_map` (PointCloud2 x, y,
+  z, label, rgb, confidence) and `~/fused_markers`, latched, at most `fused_rate_hz`; a scan without a pose, or
+  one the pose gate refuses (time going backwards, a teleport: the map is reset) is counted in /diagnostics and
+  warned about at most every 5 s per kind;
+- `~/reset` (std_srvs/Empty) clears the outputs, the fused map, the queue and the counters.
 
 Start-up validates every parameter and loads the models, failing fast (FATAL log, exit code 1). A bad cloud
 (reasons in `scan_input.py`) or a pipeline error is logged (each distinct message at most every 5 s) and counted
@@ -36,14 +41,19 @@ from std_msgs.msg import Header
 from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 
-from olsd_ros.data.grid_cloud import grid_cloud
+from olsd_ros.config import resolve_device
+from olsd_ros.data.grid_cloud import grid_cloud, grouped_voxels, voxel_cloud
 from olsd_ros.errors import OlsdError
+from olsd_ros.fusion.mapper import Mapper
+from olsd_ros.fusion.pose_gate import FUSE
+from olsd_ros.fusion.voxel_map import FusionConfig
 from olsd_ros.models_dir import (
     check_model_dir,
     default_model_dir,
 )
 from olsd_ros.node import messages
 from olsd_ros.node.params import PARAMS, Settings, descriptor, validate
+from olsd_ros.node.poses import OdomPoses, PoseSource, TfPoses, resolve_source
 from olsd_ros.node.scan_input import Rejected, prepare
 from olsd_ros.node.stats import LogThrottle, Snapshot, Stats
 from olsd_ros.node.worker import LatestQueue, Worker
@@ -61,6 +71,8 @@ class Completion(Protocol):
     grid: np.ndarray
     observed: np.ndarray
     timings_ms: dict[str, float]
+    uncertainty: np.ndarray | None
+    visibility: np.ndarray | None
 
 
 class Pipeline(Protocol):
@@ -76,17 +88,6 @@ class Pipeline(Protocol):
 
 class PipelineFactory(Protocol):
     def __call__(self, model_dir: Path, device: str) -> Pipeline: ...
-
-
-def resolve_device(device: str) -> str:
-    """`auto` -> cuda when available else cpu; OlsdError if cuda is asked for and there is none."""
-    import torch
-
-    if device == "auto":
-        return "cuda" if torch.cuda.is_available() else "cpu"
-    if device == "cuda" and not torch.cuda.is_available():
-        raise OlsdError("device is cuda but torch sees no CUDA device; use device:=cpu or device:=auto")
-    return device
 
 
 def load_pipeline(model_dir: Path, device: str) -> Pipeline:
@@ -139,7 +140,7 @@ class CompletionNode(Node):
         self.settings = self._declare_parameters()
         self.spec = get_spec(self.settings.scene)
         self.model_dir = Path(self.settings.model_dir or default_model_dir(self.spec.name))
-        self.device = resolve_device(self.settings.device)
+        self.device = str(resolve_device(self.settings.device))  # ConfigError (an OlsdError) if no CUDA
         self.pipeline = pipeline_factory(self.model_dir, self.device)
         if self.pipeline.spec.name != self.spec.name:
             raise OlsdError(f"the models in {self.model_dir} are for scene {self.pipeline.spec.name!r}, "
@@ -157,6 +158,7 @@ class CompletionNode(Node):
         self._completed_pub = self.create_publisher(PointCloud2, "~/completed_map", LATCHED)
         self._observed_pub = self.create_publisher(PointCloud2, "~/observed", LATCHED)
         self._marker_pub = self.create_publisher(MarkerArray, "~/semantic_markers", LATCHED)
+        self._setup_fusion()
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._cloud_sub = self.create_subscription(PointCloud2, "cloud_in", self._on_cloud, qos_profile_sensor_data)
         self.create_service(Empty, "~/reset", self._on_reset)
@@ -167,6 +169,32 @@ class CompletionNode(Node):
         self.get_logger().info(
             f"ready: scene {self.spec.name}, models {self.model_dir}, device {self.device}, conditioning {used}, "
             f"listening on {self._cloud_sub.topic_name}")
+
+    def _setup_fusion(self) -> None:
+        """The fused map, its pose source and publishers (nothing when `fuse` is off)."""
+        self.mapper: Mapper | None = None
+        self.poses: PoseSource | None = None
+        self._fusion_throttle = LogThrottle(LOG_THROTTLE_S)
+        self._fused_sent, self._last_fused_s = -1, -np.inf
+        s = self.settings
+        if not s.fuse:
+            return
+        size = round(s.fused_size_m / s.fused_voxel)
+        config = FusionConfig(size=(size, size, round(s.fused_height_m / s.fused_voxel)), voxel=s.fused_voxel)
+        self.mapper = Mapper(self.spec, config)
+        source = resolve_source(s.pose_source)
+        if source == "tf":
+            try:
+                self.poses = TfPoses(self, s.odom_frame)
+            except ImportError:
+                raise OlsdError("pose_source is tf but tf2_ros cannot be imported; install ros-jazzy-tf2-ros or "
+                                "use pose_source:=odom with a nav_msgs/Odometry topic on ~/odom") from None
+        else:
+            self.poses = OdomPoses(self, s.odom_frame, s.sensor_offset, self._warn_fusion)
+        self._fused_pub = self.create_publisher(PointCloud2, "~/fused_map", LATCHED)
+        self._fused_marker_pub = self.create_publisher(MarkerArray, "~/fused_markers", LATCHED)
+        self.get_logger().info(f"fusing into {s.odom_frame}: {size} x {size} x {config.size[2]} voxels of "
+                               f"{s.fused_voxel} m ({config.nbytes / 2**20:.0f} MB), poses from {source}")
 
     def _declare_parameters(self) -> Settings:
         self.add_on_set_parameters_callback(self._check_parameters)
@@ -221,13 +249,17 @@ class CompletionNode(Node):
             if scan.warning:
                 self._warn(scan.warning)
             opts = SamplingOptions(settings.structure_steps, settings.latent_steps, settings.mask_mode,
-                                   seed=settings.seed, conditioning=settings.conditioning, guidance=settings.guidance)
+                                   seed=settings.seed, num_samples=settings.num_samples,
+                                   conditioning=settings.conditioning, guidance=settings.guidance)
             completion = self.pipeline.complete(scan.points, scan.labels, opts, max_range=settings.max_range or np.inf,
                                                 segment=settings.segment)
             publish_start = time.perf_counter()
             header = Header(stamp=job.msg.header.stamp, frame_id=scan.frame_id)
             if not self._publish(completion, header, settings, job.generation):
                 return  # reset while this scan was in flight: its result is discarded
+            fuse_start = time.perf_counter()
+            self._fuse(completion, header, job.generation)
+            fuse_ms = (time.perf_counter() - fuse_start) * 1e3
         except Rejected as exc:
             self._reject(exc)
             return
@@ -235,7 +267,7 @@ class CompletionNode(Node):
             self._fail(exc)
             return
         timings = {"read_cloud": read_ms, **completion.timings_ms,
-                   "publish": (time.perf_counter() - publish_start) * 1e3,
+                   "publish": (fuse_start - publish_start) * 1e3, **({"fuse": fuse_ms} if self.mapper else {}),
                    "end_to_end": (time.monotonic() - job.received_s) * 1e3}
         self.stats.completed(timings)
         self.get_logger().debug(
@@ -243,6 +275,41 @@ class CompletionNode(Node):
             f"-> {int(np.count_nonzero(completion.grid))} voxels; "
             + ", ".join(f"{k} {v:.0f} ms" for k, v in timings.items()))
         self._publish_markers()
+        self._publish_fused()
+
+    def _fuse(self, completion: Completion, header: Header, generation: int) -> None:
+        """Merge the completion into the fused map at the sensor's pose (counted and warned about if none)."""
+        if self.mapper is None or self.poses is None:
+            return
+        stamp_ns = header.stamp.sec * 10**9 + header.stamp.nanosec
+        pose, why = self.poses.lookup(stamp_ns, header.frame_id)
+        confidence = None if completion.uncertainty is None else 1.0 - completion.uncertainty
+        with self._lock:
+            if generation != self._generation:
+                return
+        verdict = self.mapper.add(completion.grid, completion.visibility, stamp_ns, pose, confidence, why)
+        if verdict.action != FUSE:
+            self._warn_fusion(verdict.reason, key=verdict.action + verdict.reason.split(":")[0])
+
+    def _warn_fusion(self, message: str, key: str | None = None) -> None:
+        """A fusion problem, logged at most every 5 s per kind (`key`), however often it happens."""
+        if self._fusion_throttle(key or message):
+            self.get_logger().warning(f"fusion: {message}")
+
+    def _publish_fused(self, force: bool = False) -> None:
+        """~/fused_map (and its markers while subscribed) if the map changed and the rate allows."""
+        if self.mapper is None or (not force and (
+                self.mapper.version == self._fused_sent
+                or time.monotonic() - self._last_fused_s < 1.0 / self.settings.fused_rate_hz)):
+            return
+        voxels, version = self.mapper.voxels()
+        header = Header(stamp=self.get_clock().now().to_msg(), frame_id=self.settings.odom_frame)
+        self._fused_pub.publish(messages.to_ros_cloud(
+            voxel_cloud(voxels.xyz, voxels.labels, self.spec, voxels.confidence), header))
+        if self.settings.publish_markers and self._fused_marker_pub.get_subscription_count() > 0:
+            self._fused_marker_pub.publish(messages.class_markers(
+                grouped_voxels(voxels.xyz, voxels.labels, self.spec), self.mapper.map.config.voxel, header))
+        self._fused_sent, self._last_fused_s = version, time.monotonic()
 
     def _reject(self, exc: Rejected) -> None:
         self.stats.rejected(exc.reason, str(exc))
@@ -266,7 +333,8 @@ class CompletionNode(Node):
 
     def _publish(self, completion: Completion, header: Header, settings: Settings, generation: int) -> bool:
         """Publish the clouds of `completion` unless a reset happened since the scan arrived."""
-        cloud = messages.to_ros_cloud(grid_cloud(completion.grid, self.spec), header)
+        confidence = None if completion.uncertainty is None else 1.0 - completion.uncertainty
+        cloud = messages.to_ros_cloud(grid_cloud(completion.grid, self.spec, confidence), header)
         observed = (messages.to_ros_cloud(grid_cloud(completion.observed, self.spec), header)
                     if settings.publish_observed else None)
         with self._lock:
@@ -294,9 +362,10 @@ class CompletionNode(Node):
                     self._latest = None
 
     def _idle(self) -> None:
-        """No scan waiting: send markers the rate limit held back or that a new subscriber wants."""
+        """No scan waiting: send markers and fused maps the rate limit held back or that a new subscriber wants."""
         try:
             self._publish_markers()
+            self._publish_fused()
         except Exception as exc:  # never let the worker thread die
             self._fail(exc)
 
@@ -313,16 +382,33 @@ class CompletionNode(Node):
             self._completed_pub.publish(empty)
             self._observed_pub.publish(empty)
             self._marker_pub.publish(MarkerArray(markers=[messages.delete_all(header)]))
-        self.get_logger().info("reset: outputs cleared, queue and counters zeroed")
+            if self.mapper is not None:
+                self.mapper.reset()
+                self._publish_fused(force=True)
+                self._fused_marker_pub.publish(MarkerArray(markers=[messages.delete_all(
+                    Header(stamp=header.stamp, frame_id=self.settings.odom_frame))]))
+        self.get_logger().info("reset: outputs and fused map cleared, queue and counters zeroed")
         return response
 
     # ----------------------------------------------------------------------------------------- reporting
     def _publish_diagnostics(self) -> None:
         info = {"scene": self.spec.name, "device": self.device, "model dir": str(self.model_dir),
-                "input topic": self._cloud_sub.topic_name}
+                "input topic": self._cloud_sub.topic_name, **self._fusion_info()}
         self._diag_pub.publish(messages.diagnostic_array(
             self.stats.snapshot(self.queue.dropped), f"{self.get_name()}: semantic completion", self.device,
             info, self._cloud_sub.topic_name, self.get_clock().now().to_msg()))
+
+    def _fusion_info(self) -> dict[str, str]:
+        if self.mapper is None:
+            return {"fusion": "off"}
+        st = self.mapper.stats
+        info = {"fused scans": str(st.fused), "fusion skipped (no pose)": str(st.no_pose),
+                "fusion skipped (pose gate)": str(st.skipped), "fusion resets (pose gate)": str(st.resets),
+                "last fusion issue": st.last_issue,
+                "fusion median ms": f"{np.median(st.ms):.1f}" if st.ms else "-"}
+        if isinstance(self.poses, OdomPoses):
+            info["odometry messages ignored"] = str(self.poses.rejected)
+        return info
 
     def _log_summary(self) -> None:
         snap, prev = self.stats.snapshot(self.queue.dropped), self._summary_prev

@@ -14,7 +14,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from olsd_ros.data import pointcloud2 as pc2
-from olsd_ros.data.grid_cloud import class_voxels
+from olsd_ros.data.grid_cloud import ClassVoxels, class_voxels
 from olsd_ros.node.stats import COMPLETED, FAILED, REJECTED, Snapshot
 from olsd_ros.spec import SceneSpec
 
@@ -35,9 +35,13 @@ def delete_all(header: Header) -> Marker:
 
 def semantic_markers(grid: np.ndarray, spec: SceneSpec, header: Header) -> MarkerArray:
     """A DELETEALL, then one CUBE_LIST per present class (namespace = class name, id = learning id)."""
+    return class_markers(class_voxels(grid, spec), float(spec.voxel_size), header)
+
+
+def class_markers(classes: list[ClassVoxels], size: float, header: Header) -> MarkerArray:
+    """A DELETEALL, then one CUBE_LIST of `size` m cubes per class group."""
     markers = [delete_all(header)]
-    size = float(spec.voxel_size)
-    for voxels in class_voxels(grid, spec):
+    for voxels in classes:
         r, g, b = voxels.rgb
         marker = Marker(header=header, ns=voxels.name, id=voxels.learning_id, type=Marker.CUBE_LIST,
                         action=Marker.ADD, color=ColorRGBA(r=r, g=g, b=b, a=1.0))

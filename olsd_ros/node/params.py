@@ -6,6 +6,7 @@ from its on-set-parameters callback, so a bad value fails fast at start-up and i
 
 from __future__ import annotations
 
+import array
 import math
 from dataclasses import dataclass, fields
 from typing import Any
@@ -22,6 +23,7 @@ from olsd_ros.models_dir import (
 from olsd_ros.spec import PRESETS
 
 DEVICES = ("auto", "cpu", "cuda")
+POSE_SOURCES = ("auto", "tf", "odom")
 MAX_STEPS = 1000
 MAX_SEED = 2**31 - 1
 
@@ -83,6 +85,24 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("publish_observed", False, "also publish ~/observed, the voxelized input"),
     ParamSpec("queue_size", 1, "scans waiting for inference; the oldest is dropped when full", low=1, high=16,
               read_only=True),
+    ParamSpec("num_samples", 1, "completions sampled per scan; > 1 adds their per-voxel agreement as the "
+              "`confidence` field of ~/completed_map and weighs the fusion by it (costs a pipeline run each)",
+              low=1, high=8),
+    ParamSpec("fuse", True, "merge each completion into ~/fused_map, a sliding-window map in odom_frame (needs "
+              "poses: see pose_source)", read_only=True),
+    ParamSpec("odom_frame", "odom", "fixed frame of the fused map", read_only=True),
+    ParamSpec("pose_source", "auto", "where the sensor pose comes from: tf (odom_frame <- the cloud's frame), "
+              "odom (nav_msgs/Odometry on ~/odom, header.frame_id = odom_frame, plus sensor_offset); auto = tf "
+              "when tf2_ros is installed, else odom", choices=POSE_SOURCES, read_only=True),
+    ParamSpec("sensor_offset", [0.0] * 6, "pose source odom: the cloud's frame in the odometry's child frame, "
+              "[x, y, z (m), roll, pitch, yaw (rad)] (zeros: the odometry is of the sensor itself)", read_only=True),
+    ParamSpec("fused_size_m", 128.0, "edge of the fused map's square window around the sensor (m)",
+              low=10.0, high=1000.0, read_only=True),
+    ParamSpec("fused_height_m", 8.0, "height of the fused map's window (m), from 2.6 m below the sensor",
+              low=1.0, high=100.0, read_only=True),
+    ParamSpec("fused_voxel", 0.2, "voxel edge of the fused map (m)", low=0.05, high=2.0, read_only=True),
+    ParamSpec("fused_rate_hz", 1.0, "most ~/fused_map and ~/fused_markers messages per second",
+              low=0.0, high=50.0, low_open=True),
 )
 SPECS: dict[str, ParamSpec] = {p.name: p for p in PARAMS}
 
@@ -108,10 +128,20 @@ class Settings:
     marker_rate_hz: float
     publish_observed: bool
     queue_size: int
+    num_samples: int
+    fuse: bool
+    odom_frame: str
+    pose_source: str
+    sensor_offset: tuple[float, ...]
+    fused_size_m: float
+    fused_height_m: float
+    fused_voxel: float
+    fused_rate_hz: float
 
     @classmethod
     def from_values(cls, values: dict[str, Any]) -> Settings:
-        return cls(**{f.name: values[f.name] for f in fields(cls)})
+        return cls(**{f.name: tuple(values[f.name]) if isinstance(SPECS[f.name].default, list) else values[f.name]
+                      for f in fields(cls)})
 
 
 DEFAULTS = Settings.from_values({p.name: p.default for p in PARAMS})
@@ -119,6 +149,11 @@ DEFAULTS = Settings.from_values({p.name: p.default for p in PARAMS})
 
 def _type_error(spec: ParamSpec, value: Any) -> str | None:
     expected = type(spec.default)
+    if expected is list:  # a double array: rclpy gives a list or an array.array
+        if not isinstance(value, (list, tuple, array.array)) or len(value) != len(spec.default) or not all(
+                isinstance(v, float) and math.isfinite(v) for v in value):
+            return f"{spec.name} must be {len(spec.default)} finite floats, got {value!r}"
+        return None
     if type(value) is not expected:
         return f"{spec.name} must be a {expected.__name__}, got {value!r} ({type(value).__name__})"
     return None
