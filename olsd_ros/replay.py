@@ -1,7 +1,8 @@
-"""`olsd replay BAG`: publish a bag's clouds and TF into a live ROS 2 graph at the recorded rate.
+"""`olsd replay BAG`: publish a bag's clouds, odometry and TF into a live ROS 2 graph at the recorded rate.
 
-Plays the PointCloud2 topics (all, or the one named), /tf and /tf_static (transient local, like a
-static broadcaster) in bag-time order, paced by the bag's receive stamps divided by `rate`; `clock`
+Plays the PointCloud2 topics (all, or the one named), the nav_msgs/Odometry topics (one may be renamed, e.g.
+to the node's ~/odom), /tf and /tf_static (transient local, like a static broadcaster) in bag-time order,
+paced by the bag's receive stamps divided by `rate`; `clock`
 also publishes /clock (rosgraph_msgs/Clock, bag time) so nodes with use_sim_time follow the bag.
 Messages go out exactly as recorded: the bag's CDR bytes are published raw (rclpy `publish(bytes)`),
 with publishers of the rclpy message types. A topic whose type does not import is skipped and named
@@ -23,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from olsd_ros.data.bags import CLOUD_TYPE, TF_TYPE, bag_info
+from olsd_ros.data.rosbag_messages import ODOM_TYPE
 from olsd_ros.errors import DataFormatError, OlsdError
 
 TF_TOPICS = ("/tf", "/tf_static")
@@ -33,7 +35,8 @@ CLOCK_TOPIC = "/clock"
 class ReplayOptions:
     """rate: bag seconds per wall second; topic: the one cloud topic to play (None: all PointCloud2 topics);
     clock_hz: /clock rate between messages; wait_subscribers: wait (up to wait_timeout_s) until every cloud
-    topic has that many subscribers; delay_s: pause before playing (discovery)."""
+    topic has that many subscribers; delay_s: pause before playing (discovery); odom_to: publish the bag's
+    odometry topic `odom_from` under this name (None: its own)."""
 
     rate: float = 1.0
     topic: str | None = None
@@ -44,6 +47,8 @@ class ReplayOptions:
     wait_timeout_s: float = 10.0
     delay_s: float = 0.0
     progress: bool = True
+    odom_from: str = "/odom"
+    odom_to: str | None = None
 
 
 @dataclass
@@ -75,7 +80,8 @@ def select_topics(info: dict[str, Any], topic: str | None) -> list[str]:
     clouds = [topic] if topic else [t for t, v in topics.items() if v["type"] == CLOUD_TYPE]
     if not clouds:
         raise DataFormatError(f"{info['path']}: no PointCloud2 topic to play; the bag's topics are {present}")
-    return clouds + [t for t in TF_TOPICS if topics.get(t, {}).get("type") == TF_TYPE]
+    odometry = [t for t, v in topics.items() if v["type"] == ODOM_TYPE]
+    return clouds + odometry + [t for t in TF_TOPICS if topics.get(t, {}).get("type") == TF_TYPE]
 
 
 def _qos(topic: str, count: int) -> Any:
@@ -102,7 +108,8 @@ class Player:
         for topic in select_topics(self.info, opts.topic):
             meta = self.info["topics"][topic]
             try:
-                self.publishers[topic] = self.node.create_publisher(_msg_class(meta["type"]), topic,
+                name = opts.odom_to if topic == opts.odom_from and opts.odom_to else topic
+                self.publishers[topic] = self.node.create_publisher(_msg_class(meta["type"]), name,
                                                                     _qos(topic, meta["count"]))
             except OlsdError as exc:
                 self.stats.skipped[topic] = f"{exc}; not published"
@@ -118,7 +125,7 @@ class Player:
 
     def wait_for_subscribers(self) -> None:
         """Until every cloud publisher has `wait_subscribers` subscribers; OlsdError after the timeout."""
-        clouds = [p for t, p in self.publishers.items() if t not in TF_TOPICS]
+        clouds = [p for t, p in self.publishers.items() if self.info["topics"][t]["type"] == CLOUD_TYPE]
         deadline = time.monotonic() + self.opts.wait_timeout_s
         while any(p.get_subscription_count() < self.opts.wait_subscribers for p in clouds):
             if time.monotonic() > deadline:

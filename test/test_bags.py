@@ -8,6 +8,7 @@ import pytest
 
 from olsd_ros.cli import bag as bag_cli
 from olsd_ros.data import bags
+from olsd_ros.data import rosbag_messages as rm
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.data.sequence import write_sequence_meta
 from olsd_ros.errors import DataFormatError, OlsdError
@@ -44,11 +45,12 @@ def test_bag_info_counts_topics_and_types(written, frame_ids, kitti_seq, storage
     assert info["storage"] == storage
     assert info["topics"] == {
         "/tf": {"type": "tf2_msgs/msg/TFMessage", "count": len(frame_ids)},
+        "/odom": {"type": "nav_msgs/msg/Odometry", "count": len(frame_ids)},
         "/tf_static": {"type": "tf2_msgs/msg/TFMessage", "count": 1},
         "/velodyne_points": {"type": "sensor_msgs/msg/PointCloud2", "count": len(frame_ids)},
     }
     times = sk.read_times(kitti_seq / "times.txt")
-    assert info["message_count"] == 2 * len(frame_ids) + 1
+    assert info["message_count"] == 3 * len(frame_ids) + 1
     assert info["start_ns"] == bags.KITTI_EPOCH_NS + round(times[frame_ids[0]] * 1e9)
     assert info["duration_s"] == pytest.approx(times[frame_ids[-1]] - times[frame_ids[0]], abs=1e-6)
 
@@ -94,7 +96,7 @@ def test_plain_rosbags_reads_the_bag(written, storage):
         for conn, timestamp, raw in reader.messages():
             msg = reader.deserialize(raw, conn.msgtype)
             seen.setdefault(conn.topic, []).append(msg)
-            header = msg.header if conn.topic == "/velodyne_points" else msg.transforms[0].header
+            header = msg.transforms[0].header if conn.topic.startswith("/tf") else msg.header
             assert header.stamp.sec * 10**9 + header.stamp.nanosec == timestamp
         cloud = seen["/velodyne_points"][0]
         assert (cloud.height, cloud.point_step, cloud.is_bigendian) == (1, 20, False)
@@ -102,7 +104,8 @@ def test_plain_rosbags_reads_the_bag(written, storage):
             ("x", 0, 7), ("y", 4, 7), ("z", 8, 7), ("intensity", 12, 7), ("label", 16, 6)]
         assert cloud.row_step == cloud.width * 20 == len(cloud.data)
         qos = {c.topic: c.ext.offered_qos_profiles[0].durability.name for c in reader.connections}
-        assert qos == {"/velodyne_points": "VOLATILE", "/tf": "VOLATILE", "/tf_static": "TRANSIENT_LOCAL"}
+        assert qos == {"/velodyne_points": "VOLATILE", "/tf": "VOLATILE", "/tf_static": "TRANSIENT_LOCAL",
+                       "/odom": "VOLATILE"}
         static = seen["/tf_static"][0].transforms[0]
         assert (static.header.frame_id, static.child_frame_id) == ("velodyne", "camera_gray_left")
 
@@ -119,6 +122,16 @@ def test_tf_poses_equal_velodyne_poses(written, frame_ids, kitti_seq, storage):
     np.testing.assert_allclose(odom.pose_at(mid)[:3, 3], (poses[1][:3, 3] + poses[2][:3, 3]) / 2, atol=1e-3)
     with pytest.raises(DataFormatError, match="no pose at"):
         odom.pose_at(int(odom.stamps_ns[-1]) + 1)
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([written[storage]], default_typestore=rm.typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic == "/odom"]
+        odometry = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=conns)]
+    assert [(m.header.frame_id, m.child_frame_id) for m in odometry] == [("odom", "velodyne")] * len(frame_ids)
+    for msg, frame_id in zip(odometry, frame_ids, strict=True):  # the same poses as /tf
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        np.testing.assert_allclose(quaternion_to_matrix([p.x, p.y, p.z], [q.x, q.y, q.z, q.w]), poses[frame_id],
+                                   atol=1e-6)
     static = bags.read_trajectory(written[storage], "velodyne", "camera_gray_left")
     np.testing.assert_allclose(static.pose_at(int(static.stamps_ns[0])), np.linalg.inv(tr), atol=1e-6)
 
@@ -179,7 +192,7 @@ def test_overwrite_is_refused_unless_asked(tmp_path):
     assert (tmp_path / "notabag" / "keep.txt").is_file()
     (tmp_path / "empty").mkdir()
     bags.write_kitti_bag(seq, tmp_path / "empty", progress=False)
-    assert bags.bag_info(tmp_path / "empty")["message_count"] == 5
+    assert bags.bag_info(tmp_path / "empty")["message_count"] == 7  # 2 scans: clouds, /tf, /odom; /tf_static
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bag", "empty", "notabag", "seq"]
 
 

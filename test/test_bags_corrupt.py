@@ -75,7 +75,7 @@ def test_truncated_bag_keeps_the_intact_scans_then_names_the_damage(intact, tmp_
     if storage == "mcap" and cut in (0.5, -1):  # complete chunks survive: about half, or all scans
         assert len(frames) >= (len(expected) // 2 - 1 if cut == 0.5 else len(expected))
     try:  # the index of a .db3 cut by one byte may still read; a cut .mcap has none
-        assert bags.bag_info(bag)["message_count"] == 2 * len(expected) + 1 and storage == "sqlite3"
+        assert bags.bag_info(bag)["message_count"] == 3 * len(expected) + 1 and storage == "sqlite3"
     except DataFormatError as info_error:
         assert str(info_error).startswith(f"{bag}: unreadable, truncated or corrupt bag")
 

@@ -38,6 +38,7 @@ def ros_context():
 
 
 def test_replay_publishes_every_cloud_with_its_stamp_and_the_clock(kitti_bag, ros_context):
+    from nav_msgs.msg import Odometry
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -45,7 +46,8 @@ def test_replay_publishes_every_cloud_with_its_stamp_and_the_clock(kitti_bag, ro
     from sensor_msgs.msg import PointCloud2
 
     node = Node("olsd_replay_test_sub", context=ros_context)
-    clouds, clocks = [], []
+    clouds, clocks, odometry = [], [], []
+    node.create_subscription(Odometry, "/completion_node/odom", odometry.append, 20)
     node.create_subscription(PointCloud2, "/velodyne_points", clouds.append,
                              QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE))
     node.create_subscription(Clock, "/clock", clocks.append, 50)
@@ -55,12 +57,12 @@ def test_replay_publishes_every_cloud_with_its_stamp_and_the_clock(kitti_bag, ro
     spinner.start()
     try:
         opts = ReplayOptions(rate=4.0, clock=True, wait_subscribers=1, wait_timeout_s=15.0, delay_s=0.3,
-                             progress=False)
+                             progress=False, odom_to="/completion_node/odom")
         t0 = time.monotonic()
         stats = replay(kitti_bag, opts, context=ros_context)
         elapsed = time.monotonic() - t0
         deadline = time.monotonic() + 10.0
-        while len(clouds) < 3 and time.monotonic() < deadline:
+        while (len(clouds) < 3 or len(odometry) < 3) and time.monotonic() < deadline:
             time.sleep(0.05)
     finally:
         executor.shutdown()
@@ -69,6 +71,9 @@ def test_replay_publishes_every_cloud_with_its_stamp_and_the_clock(kitti_bag, ro
     got = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in clouds]
     assert stats.published["/velodyne_points"] == 3 and not stats.interrupted  # the 3 frames of test/data
     assert got == expected
+    assert stats.published["/odom"] == 3  # renamed to the node's ~/odom
+    assert [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in odometry] == expected
+    assert {(m.header.frame_id, m.child_frame_id) for m in odometry} == {("odom", "velodyne")}
     assert clouds[0].width > 100_000  # the full ~2 MB scans came through
     assert elapsed >= 0.9 * (expected[-1] - expected[0]) / 1e9 / 4.0  # paced, not dumped
     clock_ns = [c.clock.sec * 10**9 + c.clock.nanosec for c in clocks]

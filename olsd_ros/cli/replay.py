@@ -1,4 +1,4 @@
-"""`olsd replay BAG`: publish a bag's PointCloud2, /tf and /tf_static (and /clock) into a live ROS 2 graph.
+"""`olsd replay BAG`: publish a bag's PointCloud2, Odometry, /tf and /tf_static (and /clock) into a live ROS 2 graph.
 
 Large clouds need a bigger Fast DDS shared-memory segment:
   export FASTRTPS_DEFAULT_PROFILES_FILE=<repo>/launch_configs/fastdds_large_data.xml
@@ -22,6 +22,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--delay", type=float, default=0.5, help="seconds to wait before playing (discovery)")
     p.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
                    help="first wait (up to 30 s) until each cloud topic has N subscribers")
+    p.add_argument("--odom-to", metavar="TOPIC",
+                   help="publish the bag's /odom under this name, e.g. /completion_node/odom (the node's ~/odom)")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=run)
 
@@ -36,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
 
     opts = ReplayOptions(args.rate, args.topic, args.clock, args.loop, args.clock_hz, args.wait_subscribers,
-                         30.0, args.delay, not args.no_progress)
+                         30.0, args.delay, not args.no_progress, odom_to=args.odom_to)
     stats = replay(args.bag, opts)
     for topic, why in stats.skipped.items():
         print(f"skipped {topic}: {why}")

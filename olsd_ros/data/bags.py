@@ -23,7 +23,7 @@ from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.data import rosbag_messages as rm
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.data.atomic import atomic_dir
-from olsd_ros.data.rosbag_messages import CLOUD_TYPE, TF_TYPE
+from olsd_ros.data.rosbag_messages import CLOUD_TYPE, ODOM_TYPE, TF_TYPE
 from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError, OlsdError, OutputExistsError
 from olsd_ros.transforms import interpolate_pose, matrix_to_quaternion, quaternion_to_matrix
@@ -50,10 +50,13 @@ def _bag_dir(out_dir: Path, overwrite: bool) -> Iterator[Path]:
 def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, storage: str = "mcap",
                     topic: str = "/velodyne_points", frame: str = "velodyne", odom_frame: str = "odom",
                     with_labels: bool = False, *, camera_frame: str = "camera_gray_left",
-                    epoch_ns: int = KITTI_EPOCH_NS, overwrite: bool = False, progress: bool = True) -> Path:
+                    odom_topic: str = "/odom", epoch_ns: int = KITTI_EPOCH_NS, overwrite: bool = False,
+                    progress: bool = True) -> Path:
     """Write the scans of a SemanticKITTI sequence folder as a ROS 2 bag at `out_dir`; returns `out_dir`.
 
-    With `with_labels`, every scan needs its labels/NNNNNN.label (raw uint32 ids, in the `label` field).
+    Per scan: the cloud, /tf `odom_frame` -> `frame` and the same pose as nav_msgs/Odometry on `odom_topic`
+    (what the node's pose_source odom reads); /tf_static `frame` -> `camera_frame` once. With `with_labels`,
+    every scan needs its labels/NNNNNN.label (raw uint32 ids, in the `label` field).
     """
     from rosbags.rosbag2 import StoragePlugin, Writer
     from tqdm import tqdm
@@ -70,7 +73,7 @@ def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, stor
                 name: writer.add_connection(name, msgtype, typestore=rm.typestore(),
                                             offered_qos_profiles=[rm.qos(latched)])
                 for name, msgtype, latched in ((topic, CLOUD_TYPE, False), ("/tf", TF_TYPE, False),
-                                               ("/tf_static", TF_TYPE, True))
+                                               ("/tf_static", TF_TYPE, True), (odom_topic, ODOM_TYPE, False))
             }
 
             def write(name: str, stamp: int, msg: Any) -> None:
@@ -85,7 +88,10 @@ def write_kitti_bag(seq_dir: str | os.PathLike, out_dir: str | os.PathLike, stor
             for frame_id, stamp in frames:
                 cloud = pc2.pack_columns(pc2.kitti_columns(*_scan_and_labels(seq.root, frame_id, with_labels)))
                 write(topic, stamp, rm.cloud_message(cloud, stamp, frame))
-                write("/tf", stamp, tf(stamp, odom_frame, frame, seq.poses[frame_id]))
+                pose = seq.poses[frame_id]
+                write("/tf", stamp, tf(stamp, odom_frame, frame, pose))
+                write(odom_topic, stamp, rm.odometry_message(stamp, odom_frame, frame, pose[:3, 3],
+                                                             matrix_to_quaternion(pose)))
     return out_dir
 
 

@@ -13,6 +13,7 @@ from olsd_ros.data.grid_cloud import ClassVoxels
 
 CLOUD_TYPE = "sensor_msgs/msg/PointCloud2"
 TF_TYPE = "tf2_msgs/msg/TFMessage"
+ODOM_TYPE = "nav_msgs/msg/Odometry"
 MARKERS_TYPE = "visualization_msgs/msg/MarkerArray"
 _NUMPY = {"bool": np.bool_, "byte": np.uint8, "char": np.uint8, "int8": np.int8, "uint8": np.uint8,
           "int16": np.int16, "uint16": np.uint16, "int32": np.int32, "uint32": np.uint32, "int64": np.int64,
@@ -94,6 +95,17 @@ def tf_message(stamp_ns: int, parent: str, child: str, translation: np.ndarray, 
     stamped = message("geometry_msgs/msg/TransformStamped", header=header(stamp_ns, parent), child_frame_id=child,
                       transform=transform)
     return message(TF_TYPE, transforms=[stamped])
+
+
+def odometry_message(stamp_ns: int, parent: str, child: str, translation: np.ndarray,
+                     quaternion: np.ndarray) -> Any:
+    """nav_msgs/Odometry: the pose of `child` in `parent` (translation m, quaternion x, y, z, w); twist and
+    covariances zero (unknown)."""
+    (tx, ty, tz), (qx, qy, qz, qw) = (float(v) for v in translation), (float(v) for v in quaternion)
+    pose = message("geometry_msgs/msg/Pose", position=message("geometry_msgs/msg/Point", x=tx, y=ty, z=tz),
+                   orientation=message("geometry_msgs/msg/Quaternion", x=qx, y=qy, z=qz, w=qw))
+    return message(ODOM_TYPE, header=header(stamp_ns, parent), child_frame_id=child,
+                   pose=message("geometry_msgs/msg/PoseWithCovariance", pose=pose))
 
 
 def markers_message(classes: list[ClassVoxels], voxel_size: float, stamp_ns: int, frame_id: str) -> Any:
