@@ -46,7 +46,9 @@ def test_identity_pose_places_the_grid_exactly():
     grid, vis = scene(np.random.default_rng(0))
     fused = FusedMap(KITTI)
     assert fused.integrate(grid, vis, np.eye(4)) == grid.size
-    np.testing.assert_array_equal(fused.dense(sensor_lower(), KITTI.grid), grid)
+    labels, known = fused.dense(sensor_lower(), KITTI.grid)
+    np.testing.assert_array_equal(labels, grid)
+    assert known.all() and not fused.dense(sensor_lower() - 1000, KITTI.grid)[1].any()
     v = fused.voxels()
     assert len(v.xyz) == (grid > 0).sum() and np.isin(v.labels, np.arange(1, 20)).all()
     assert (v.confidence > 0).all() and (v.confidence < 1).all()
@@ -110,7 +112,7 @@ def test_an_observed_class_outvotes_completed_ones_and_confidence_scales_complet
 def test_hit_without_class_is_occupied_with_unknown_class():
     fused = FusedMap(KITTI)
     fused.integrate(*one_voxel((10, 10, 10), IGNORE, OCCUPIED), np.eye(4))
-    assert fused.dense(sensor_lower(), KITTI.grid)[10, 10, 10] == IGNORE
+    assert fused.dense(sensor_lower(), KITTI.grid)[0][10, 10, 10] == IGNORE
 
 
 def test_window_follows_the_sensor_and_memory_stays_bounded():

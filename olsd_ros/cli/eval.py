@@ -60,6 +60,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--resume", action="store_true", help="continue the interrupted run in OUT")
     p.add_argument("--overwrite", action="store_true", help="discard an earlier run in OUT")
     p.add_argument("--quiet", action="store_true", help="no per-frame lines")
+    p.add_argument("--fused", action="store_true", help="sequence input: fuse every completion into one map in "
+                   "the odometry frame (the node's fusion) and score the final map, beside the raw scans fused "
+                   "and the per-scan completions (OUT/fused.json, OUT/fused.png)")
+    p.add_argument("--fuse-every", type=int, default=1, metavar="N",
+                   help="--fused: fuse every N-th scan only (the truth still takes all: held-out space)")
     p.set_defaults(func=run)
 
 
@@ -96,6 +101,13 @@ def settings(args: argparse.Namespace) -> EvalSettings:
 def run(args: argparse.Namespace) -> int:
     from olsd_ros.eval.harness import evaluate
     from olsd_ros.eval.report import summary_table
+
+    if args.fused:
+        from olsd_ros.eval.fused import evaluate_fused, fused_table
+
+        print(fused_table(evaluate_fused(settings(args), args.fuse_every, progress=not args.quiet)))
+        print(f"report: {args.out}/fused.json, picture: {args.out}/fused.png")
+        return 0
 
     summary = evaluate(settings(args), progress=not args.quiet)
     print(summary_table(summary))

@@ -66,7 +66,7 @@ def input_kind(path: str | Path) -> str:
     raise DataFormatError(f"{path}: neither a ROS 2 bag (metadata.yaml) nor a SemanticKITTI sequence (velodyne/)")
 
 
-def _sequence_frames(reader: SequenceReader, frame_ids: list[int]) -> Iterator[EvalFrame]:
+def sequence_frames(reader: SequenceReader, frame_ids: list[int]) -> Iterator[EvalFrame]:
     from olsd_ros.data import semantickitti as sk
 
     for fid in frame_ids:
@@ -123,13 +123,13 @@ def frames_with_truth(path: str | Path, spec: SceneSpec, opts: SourceOptions,
     if kind == "sequence":
         reader = SequenceReader(path, spec.grid)
         if opts.accumulate is not None:
-            stream = _accumulated(_sequence_frames(reader, reader.frame_ids), opts.accumulate, spec, opts.max_range)
+            stream = _accumulated(sequence_frames(reader, reader.frame_ids), opts.accumulate, spec, opts.max_range)
         else:
             ids = _labeled_frames(reader)
             if not ids:
                 raise DataFormatError(f"{path}: no voxels/*.label ground truth; pass --accumulate K to build it "
                                       "from the labeled scans")
-            stream = ((f, label_truth(reader, f.index, spec)) for f in _sequence_frames(reader, ids))
+            stream = ((f, label_truth(reader, f.index, spec)) for f in sequence_frames(reader, ids))
         return islice(stream, limit)
     frames = _bag_frames(path, opts.topic, opts.odom_frame, opts.accumulate is not None)
     if opts.accumulate is not None:

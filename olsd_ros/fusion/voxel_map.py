@@ -217,17 +217,18 @@ class FusedMap:
         share = vote / (vote + self.config.hit)  # a single observed vote: one half
         return MapVoxels(xyz, self.label.reshape(-1)[index], (p * share).astype(np.float32))
 
-    def dense(self, lower: np.ndarray, shape: tuple[int, int, int]) -> np.ndarray:
-        """uint8 `shape` learning ids of the map voxels from map index `lower` on: 0 empty or unknown, IGNORE
-        occupied without a class vote."""
-        out = np.zeros(shape, np.uint8)
+    def dense(self, lower: np.ndarray, shape: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """(labels uint8 `shape`: learning ids, 0 empty or unknown, IGNORE occupied without a class vote;
+        known bool `shape`: any evidence) of the map voxels from map index `lower` on (outside the window:
+        unknown)."""
+        out, known = np.zeros(shape, np.uint8), np.zeros(shape, bool)
         if self.origin is None:
-            return out
+            return out, known
         start = np.asarray(lower, np.int64) - self.origin
         src = tuple(slice(max(s, 0), min(s + n, m)) for s, n, m in zip(start, shape, self.size, strict=True))
         dst = tuple(slice(sl.start - s, sl.stop - s) for sl, s in zip(src, start, strict=True))
         if all(sl.start < sl.stop for sl in src):
-            occupied = self.logodds[src] > 0
             label = np.where(self.label[src] > 0, self.label[src], IGNORE)
-            out[dst] = np.where(occupied, label, 0)
-        return out
+            out[dst] = np.where(self.logodds[src] > 0, label, 0)
+            known[dst] = self.logodds[src] != 0
+        return out, known

@@ -59,14 +59,17 @@ def scan_bev(points: np.ndarray, spec: SceneSpec, taxonomy: Taxonomy,
 
 
 def save_panels(path: str | os.PathLike, panels: list[tuple[str, np.ndarray]], taxonomy: Taxonomy,
-                spec: SceneSpec, legend_ids: np.ndarray | None = None) -> None:
+                spec: SceneSpec, legend_ids: np.ndarray | None = None,
+                bounds: tuple[np.ndarray, np.ndarray] | None = None) -> None:
     """Write panels side by side with titles, metric axes and a class legend to a PNG (atomically)."""
-    save_panel_grid(path, [panels], taxonomy, spec, legend_ids)
+    save_panel_grid(path, [panels], taxonomy, spec, legend_ids, bounds)
 
 
 def save_panel_grid(path: str | os.PathLike, rows: list[list[tuple[str, np.ndarray]]], taxonomy: Taxonomy,
-                    spec: SceneSpec, legend_ids: np.ndarray | None = None) -> None:
-    """Write rows of titled panels (all rows as long as the first) with one class legend to a PNG (atomically)."""
+                    spec: SceneSpec, legend_ids: np.ndarray | None = None,
+                    bounds: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+    """Write rows of titled panels (all rows as long as the first) with one class legend to a PNG (atomically);
+    the axes span the spec's volume, or `bounds` (lower, upper corners in m: a fused map's window)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -75,8 +78,9 @@ def save_panel_grid(path: str | os.PathLike, rows: list[list[tuple[str, np.ndarr
 
     from olsd_ros.data.atomic import atomic_path
 
-    x0, y0 = spec.lower[:2]
-    x1, y1 = spec.upper[:2]
+    lower, upper = (spec.lower, spec.upper) if bounds is None else bounds
+    x0, y0 = lower[:2]
+    x1, y1 = upper[:2]
     cols = len(rows[0])
     fig, axes = plt.subplots(len(rows), cols, figsize=(4.2 * cols + 1.8, 4.8 * len(rows)), squeeze=False)
     for ax_row, panels in zip(axes, rows, strict=True):
