@@ -3,9 +3,10 @@
 1 synthesize a short KITTI-like sequence with ground truth -> 2 write it as a ROS 2 bag (mcap; x, y, z,
 intensity as a LiDAR driver gives, no label field unless --with-labels) -> 3 start `completion_node` as a
 separate process -> 4 replay the bag's scans into it, one at a
-time (publish, re-send until the node has it, wait for its ~/completed_map) -> 5 record the answers in a
-results bag (mcap) and score every answered frame with ground truth (official SSC metric: IoU, mIoU) ->
-6 bird's-eye pictures (input | prediction | truth) -> stop the node with SIGINT and check it exits 0.
+time with the sequence's pose as nav_msgs/Odometry on the node's ~/odom (publish, re-send until the node has
+it, wait for its ~/completed_map) -> 5 record the answers in a results bag (mcap) and score every answered
+frame with ground truth (official SSC metric: IoU, mIoU) -> 6 bird's-eye pictures (input | prediction | truth)
+and the node's fusion counters (its ~/fused_map in odom) -> stop the node with SIGINT and check it exits 0.
 
 The models are the shipped models/kitti unless `--model DIR`. Large clouds need the Fast DDS profile
 launch_configs/fastdds_large_data.xml: the demo sets it for itself and the node (node/process.py; without it,
@@ -41,10 +42,12 @@ from olsd_ros.models_dir import check_model_dir, default_model_dir
 from olsd_ros.node.process import large_data_profile, node_command, node_process
 from olsd_ros.spec import KITTI
 from olsd_ros.synth.writer import SynthOptions, synthesize
+from olsd_ros.transforms import matrix_to_quaternion
 from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev
 
 DOMAIN_ID = 150 + os.getpid() % 80
 CLOUD_TOPIC = "/velodyne_points"
+ODOM_TOPIC = "/completion_node/odom"
 RESEND_S = 3.0
 """Re-send a scan after this long while the node's /diagnostics show it has not received it."""
 
@@ -87,6 +90,7 @@ class Feeder:
     def __init__(self, node_proc: subprocess.Popen) -> None:
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
+        from nav_msgs.msg import Odometry
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import qos_profile_sensor_data
         from sensor_msgs.msg import PointCloud2
@@ -101,6 +105,7 @@ class Feeder:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.publisher = self.node.create_publisher(PointCloud2, CLOUD_TOPIC, qos_profile_sensor_data)
+        self.odometry = self.node.create_publisher(Odometry, ODOM_TOPIC, 50)
         self.answers: dict[tuple[int, int], tuple[float, bytes]] = {}
         self.markers: list[tuple[int, bytes]] = []
         self.diagnostics: dict[str, str] = {}
@@ -150,12 +155,26 @@ class Feeder:
         if not up:
             raise OlsdError(f"completion_node did not come up within {timeout:.0f} s (see its log)")
 
-    def complete(self, cloud: CloudFrame, timeout: float) -> Answer:
-        """Publish one scan (re-sent until the node has received it) and wait up to `timeout` s for its answer."""
+    def send_pose(self, stamp_ns: int, pose: np.ndarray) -> None:
+        """The sensor's pose at a scan's stamp, as the odometry of the velodyne frame in odom."""
+        from nav_msgs.msg import Odometry
+
+        msg = Odometry()
+        msg.header.frame_id, msg.child_frame_id = "odom", "velodyne"
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns, 10**9)
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        p.x, p.y, p.z = (float(v) for v in pose[:3, 3])
+        q.x, q.y, q.z, q.w = (float(v) for v in matrix_to_quaternion(pose))
+        self.odometry.publish(msg)
+
+    def complete(self, cloud: CloudFrame, timeout: float, pose: np.ndarray) -> Answer:
+        """Publish one scan (re-sent until the node has received it), its pose before it, and wait up to
+        `timeout` s for its answer."""
         from std_msgs.msg import Header
 
         from olsd_ros.node.messages import to_ros_cloud
 
+        self.send_pose(cloud.stamp_ns, pose)
         key = divmod(cloud.stamp_ns, 10**9)
         header = Header(frame_id=cloud.frame_id)
         header.stamp.sec, header.stamp.nanosec = key
@@ -233,7 +252,7 @@ def replay(feeder: Feeder, clouds: list[CloudFrame], reader: SequenceReader, out
     """Feed every scan, score and draw each answer; per-frame records, the overall confusion, the answers."""
     total, answered, rows = SSCConfusion(KITTI.num_classes), [], []
     for i, cloud in enumerate(clouds):
-        answer = feeder.complete(cloud, timeout)
+        answer = feeder.complete(cloud, timeout, reader.poses[i])
         truth = label_truth(reader, i, KITTI)
         row = {"frame": i, "sends": answer.sends, "latency_ms": answer.latency_ms, "iou": None, "miou": None}
         if answer.cloud is not None:
@@ -264,12 +283,17 @@ def summarize(rows: list[dict[str, Any]], total: SSCConfusion, diagnostics: dict
                "node_queue_drops": int(diagnostics.get("queue drops", 0)),
                "node_errors": int(diagnostics.get("pipeline errors", 0)),
                "iou": overall.get("iou_completion"), "miou": overall.get("miou"), "with_labels": with_labels,
-               "frames": rows}
+               "fused_scans": int(diagnostics.get("fused scans", 0)),
+               "fusion_skipped": int(diagnostics.get("fusion skipped (no pose)", 0))
+               + int(diagnostics.get("fusion skipped (pose gate)", 0)),
+               "fusion_median_ms": diagnostics.get("fusion median ms"), "frames": rows}
     median = "-" if summary["median_latency_ms"] is None else f"{summary['median_latency_ms']:.0f} ms"
     print(f"    answered {summary['answered']}/{summary['scans']}, median latency {median}, node queue drops "
           f"{summary['node_queue_drops']}, pipeline errors {summary['node_errors']}")
     source = "oracle: the dataset's point labels fed in" if summary.get("with_labels") else "geometry only"
     print(f"    overall (frames with ground truth; {source}): IoU {fmt(summary['iou'])}, mIoU {fmt(summary['miou'])}")
+    print(f"    fused into ~/fused_map (odom): {summary['fused_scans']} scans, {summary['fusion_skipped']} skipped, "
+          f"fusion median {summary['fusion_median_ms']} ms")
     return summary
 
 
