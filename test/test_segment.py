@@ -147,7 +147,6 @@ def test_train_through_the_cli_exports_a_model_that_loads(data_root, tmp_path):
     records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
     evals = [r for r in records if "val/hit_accuracy" in r]
     assert [r["step"] for r in evals] == [2, 4]
-    assert all(0.0 <= r["val/hit_accuracy"] <= 1.0 and 0.0 <= r["val/hit_miou"] <= 1.0 for r in evals)
     model_dir = tmp_path / "run" / "model"
     meta = yaml.safe_load((model_dir / "config.yaml").read_text())
     assert meta["stage"] == "segment" and meta["spec"] == "kitti" and meta["provenance"]["steps"] == 4
@@ -155,9 +154,16 @@ def test_train_through_the_cli_exports_a_model_that_loads(data_root, tmp_path):
     assert weights[9] < 1.0 and weights[1] < 1.0 and weights[13] < 1.0 and weights[2] == 1.0  # hit counts only
 
     segmenter = Segmenter.from_pretrained(model_dir, spec="kitti")
-    occ, _ = val_scan(data_root)
+    occ, target = val_scan(data_root)
     labels = segmenter.label_hits(occ)
     assert (labels[~occ] == 0).all() and (labels[occ] >= 1).all()
+    # the last validation (the one val frame) is the exported model's hit accuracy and mIoU, recomputed by hand
+    scored = occ & (target != 0) & (target != IGNORE)
+    got, want = labels[scored], target[scored]
+    present = np.unique(want)
+    miou = np.mean([((got == c) & (want == c)).sum() / ((got == c) | (want == c)).sum() for c in present])
+    assert evals[-1]["val/hit_accuracy"] == pytest.approx(float((got == want).mean()), abs=1e-6)
+    assert evals[-1]["val/hit_miou"] == pytest.approx(float(miou), abs=1e-6)
     with pytest.raises(CheckpointError, match="made for the 'kitti' spec, expected 'indoor'"):
         Segmenter.from_pretrained(model_dir, spec="indoor")
     for key, value, message in (("stage", "lmscnet", "holds a 'lmscnet' model, expected 'segment'"),
