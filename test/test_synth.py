@@ -155,3 +155,16 @@ def test_first_index_writes_the_same_sequence_as_a_full_run(tmp_path):
     files = sorted(p.relative_to(full[1]) for p in full[1].rglob("*") if p.is_file())
     assert files and all((full[1] / f).read_bytes() == (tail / f).read_bytes() for f in files)
     assert (full[0] / "velodyne" / "000000.bin").read_bytes() != (tail / "velodyne" / "000000.bin").read_bytes()
+
+
+def test_ring32_sensor_preset_scans_32_rings(tmp_path):
+    from olsd_ros.bench.sim_real import ring_of
+    from olsd_ros.synth.lidar import SENSORS, ring32
+
+    lidar = ring32(columns=120)
+    (seq,) = synthesize(tmp_path, 2, 1, SynthOptions("kitti", frames=1, gt_every=1, lidar=lidar), progress=False)
+    scan = sk.read_scan(seq / "velodyne" / "000000.bin")
+    assert 0.7 * 32 * 120 < len(scan) <= 32 * 120
+    rings = np.bincount(ring_of(scan[:, :3], lidar), minlength=32)
+    assert len(rings) == 32 and (rings > 0).sum() >= 28  # every ring returns (the top ones may see sky)
+    assert set(SENSORS) == {"hdl64e", "ring32", "indoor32"} and len(SENSORS["ring32"]().elevations) == 32

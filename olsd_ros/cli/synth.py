@@ -15,6 +15,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="index of the first sequence (extends a dataset: --first 6 --sequences 4 writes 06..09)")
     p.add_argument("--frames", type=int, default=50, help="frames per sequence (10 Hz)")
     p.add_argument("--gt-every", type=int, default=5, help="write ground-truth voxels every n-th frame")
+    p.add_argument("--sensor", choices=("hdl64e", "ring32", "indoor32"),
+                   help="the LiDAR (default: the preset's: hdl64e for kitti, indoor32 for indoor); ring32 is a "
+                   "32-ring sensor like the real driver message in ../shared/data/pointcloud2_real")
     p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
     p.add_argument("--overwrite", action="store_true", help="replace sequences that already exist")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -22,9 +25,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from olsd_ros.synth.lidar import SENSORS
     from olsd_ros.synth.writer import SynthOptions, synthesize
 
-    opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every)
+    lidar = SENSORS[args.sensor]() if args.sensor else None
+    opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every, lidar=lidar)
     folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress,
                          args.first)
     for folder in folders:

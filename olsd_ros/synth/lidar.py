@@ -51,6 +51,18 @@ def indoor_lidar(beams: int = 32, fov: float = 15.0, columns: int = 1024) -> Lid
     return LidarConfig(tuple(np.linspace(fov, -fov, beams).round(4)), columns, 0.3, 30.0, 0.01, 0.01)
 
 
+def ring32(columns: int = 2000) -> LidarConfig:
+    """A 32-ring spinning sensor like the real driver message in ../shared/data/pointcloud2_real (its rings'
+    median elevations: +14.8 deg at ring 0 to -12.8 deg at ring 28, about 0.98 deg apart; 2000 columns;
+    93% of the rays return): +14.8..-15.7 deg, 2000 columns, 0.3-120 m, 1.5 cm noise."""
+    return LidarConfig(tuple(np.linspace(14.8, -15.7, 32).round(4)), columns, 0.3, 120.0, 0.015, 0.04)
+
+
+SENSORS = {"hdl64e": hdl64e, "ring32": ring32, "indoor32": indoor_lidar}
+"""`olsd synth --sensor` names: the HDL-64E of KITTI, a 32-ring sensor like the real driver message, the
+indoor preset's 32-beam sensor."""
+
+
 @dataclass
 class Scan:
     """points float32 [N, 4] (x, y, z in the sensor frame, m; intensity 0..1); label uint16 [N]
