@@ -6,8 +6,8 @@ completion_node:
     scene: kitti               # read-only; kitti or indoor: grid, voxel size and taxonomy of the models
     model_dir: ""              # read-only; folder with vae/, structure/, latent/; "" = the shipped models of scene
     device: auto               # read-only; auto (cuda when available), cpu or cuda
-    structure_steps: 1         # 1..1000 diffusion steps of the structure stage (1: its one-step x0 estimate)
-    latent_steps: 1            # 1..1000 diffusion steps of the latent (semantics) stage
+    structure_steps: 0         # 0..1000 diffusion steps of the structure stage; 0 = the model dir's defaults.yaml
+    latent_steps: 0            # 0..1000 diffusion steps of the latent stage (kitti models 1 + 1, indoor 3 + 3)
     mask_mode: tristate        # tristate (hits and ray-carved free space) or occupied (hits only)
     conditioning: auto         # both stages: learned (scan-conditioned models), blend, both; auto = measured default
     guidance: 1.0              # 0..20 classifier-free guidance scale of a learned conditioning (1 = none)

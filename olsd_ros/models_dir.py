@@ -9,11 +9,14 @@ from olsd_ros.errors import OlsdError
 
 STAGES = ("vae", "structure", "latent")
 
-COMPLETION_STEPS = 1
-"""DDIM steps per stage of the shipped models' completion setting (node, `olsd eval`, `olsd complete`): both
-conditional stages predict x0, and their one-step estimate is the completion; measured on 6 held-out kitti
-frames: 1 + 1 steps IoU / mIoU 58.0 / 13.9 in 0.89 s, 3 + 1 58.4 / 14.1, 3 + 3 58.7 / 14.9 in 1.36 s (the bench's
-steps sweep has what each further step buys); 1 + 1 is the setting within the 1 s budget."""
+COMPLETION_STEPS = 0
+"""DDIM steps per stage of the completion setting (node, `olsd eval`, `olsd complete`): 0 = the model dir's
+measured default, `defaults.yaml` beside its stages (`default_steps`), else FALLBACK_STEPS. The kitti models'
+is 1 + 1: both conditional stages predict x0 and their one-step estimate is the completion (6 held-out frames:
+1 + 1 IoU / mIoU 58.0 / 13.9 in 0.89 s, 3 + 3 58.7 / 14.9 in 1.36 s; the bench's steps sweep has what each
+further step buys); the indoor models' is 3 + 3 (their stage 2 predicts noise: 52.8 at 1 + 1, 58.2 at 3 + 3)."""
+FALLBACK_STEPS = 1
+DEFAULTS_FILE = "defaults.yaml"
 MASK_MODES = ("occupied", "tristate")
 COMPLETION_MASK_MODE = "tristate"
 """What the scan pins in the shipped setting: hit voxels and ray-carved free voxels (projective carving,
@@ -64,3 +67,21 @@ def stage_dir(path: str | Path, stage: str) -> Path:
     if not (path / "config.yaml").is_file() and (path / stage / "config.yaml").is_file():
         return path / stage
     return path
+
+
+def default_steps(model_dir: str | Path) -> tuple[int, int]:
+    """(structure, latent) DDIM steps the model dir ships as its measured default (`defaults.yaml`:
+    structure_steps, latent_steps), else FALLBACK_STEPS each; OlsdError on a malformed file."""
+    import yaml
+
+    path = Path(model_dir) / DEFAULTS_FILE
+    if not path.is_file():
+        return FALLBACK_STEPS, FALLBACK_STEPS
+    try:
+        values = yaml.safe_load(path.read_text()) or {}
+        steps = int(values["structure_steps"]), int(values["latent_steps"])
+    except (yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
+        raise OlsdError(f"{path}: needs integer structure_steps and latent_steps ({exc})") from None
+    if min(steps) < 1:
+        raise OlsdError(f"{path}: steps must be >= 1, got {steps}")
+    return steps

@@ -20,9 +20,9 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class SamplingOptions:
-    """How a completion samples: DDIM steps per stage, what the scan pins (mask_mode), RePaint, seed, samples
-    (num_samples > 1: per-voxel disagreement as uncertainty), the conditioning of both stages (and the guidance
-    scale of a learned one), and min_seen of the latent blending."""
+    """How a completion samples: DDIM steps per stage (0: the model dir's default), what the scan pins
+    (mask_mode), RePaint, seed, samples (num_samples > 1: per-voxel disagreement as uncertainty), the
+    conditioning of both stages (and the guidance scale of a learned one), and min_seen of the latent blending."""
 
     structure_steps: int = COMPLETION_STEPS
     latent_steps: int = COMPLETION_STEPS
@@ -37,9 +37,9 @@ class SamplingOptions:
     def __post_init__(self) -> None:
         if self.mask_mode not in MASK_MODES:
             raise OlsdError(f"unknown mask mode {self.mask_mode!r}; choose one of {MASK_MODES}")
-        if self.structure_steps < 1 or self.latent_steps < 1 or self.num_samples < 1:
-            raise OlsdError(f"steps and num_samples must be >= 1, got {self.structure_steps} / {self.latent_steps} "
-                            f"steps and {self.num_samples} samples")
+        if self.structure_steps < 0 or self.latent_steps < 0 or self.num_samples < 1:
+            raise OlsdError(f"steps must be >= 0 (0: the model dir's default) and num_samples >= 1, got "
+                            f"{self.structure_steps} / {self.latent_steps} steps and {self.num_samples} samples")
 
 
 DEFAULT_OPTIONS = SamplingOptions()

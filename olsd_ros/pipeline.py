@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +35,9 @@ from olsd_ros.latent.model import LatentModel
 from olsd_ros.models_dir import (
     AUTO_CONDITIONING,
     CONDITIONING_MODES,
+    FALLBACK_STEPS,
     check_model_dir,
+    default_steps,
 )
 from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.options import DEFAULT_OPTIONS, SamplingOptions
@@ -91,9 +93,10 @@ class CompletionPipeline:
     """Structure model + latent model + VAE of one scene spec, on one device."""
 
     def __init__(self, spec: SceneSpec, vae: GraphVAE, structure: StructureModel, latent: LatentModel,
-                 device: torch.device, segmenter: Segmenter | None = None) -> None:
+                 device: torch.device, segmenter: Segmenter | None = None,
+                 default_steps: tuple[int, int] = (FALLBACK_STEPS, FALLBACK_STEPS)) -> None:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
-        self.segmenter = segmenter
+        self.segmenter, self.default_steps = segmenter, default_steps
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -116,7 +119,7 @@ class CompletionPipeline:
         segmenter = None
         if (model_dir / SEGMENT_STAGE / "config.yaml").is_file():
             segmenter = Segmenter.from_pretrained(model_dir / SEGMENT_STAGE, dev, spec.name)
-        return cls(spec, vae, structure, latent, dev, segmenter)
+        return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir))
 
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
@@ -225,6 +228,14 @@ class CompletionPipeline:
         return Completion(grids[0].cpu().numpy(), observed, split[0].cpu().numpy(), dict(timer.ms), uncertainty,
                           notes)
 
+    def _resolve_steps(self, opts: SamplingOptions, notes: list[str]) -> SamplingOptions:
+        """opts with 0 steps replaced by the model dir's default (and a note saying so)."""
+        if opts.structure_steps and opts.latent_steps:
+            return opts
+        steps = (opts.structure_steps or self.default_steps[0], opts.latent_steps or self.default_steps[1])
+        notes.append(f"DDIM steps {steps[0]} + {steps[1]} (the model dir's default)")
+        return replace(opts, structure_steps=steps[0], latent_steps=steps[1])
+
     # ---- public API ----------------------------------------------------------------------------
     @torch.no_grad()
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, opts: SamplingOptions = DEFAULT_OPTIONS,
@@ -249,6 +260,7 @@ class CompletionPipeline:
         completion protocol) replaces stage 1.
         """
         t0, notes = time.perf_counter(), []
+        opts = self._resolve_steps(opts, notes)
         conditioning, mode = opts.conditioning, self.conditioning(opts.conditioning)
         if conditioning == "auto" and mode == "blend":
             notes.append("structure model not scan-conditioned: stage 1 blends the scan's coarse cells")

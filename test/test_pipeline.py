@@ -1,5 +1,7 @@
 """The completion pipeline end to end on tiny trained models: invariants, determinism, bad input, CLI."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -13,6 +15,7 @@ from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
 from olsd_ros.structure.condition import coarse_state_of_scan
 
+KITTI_MODELS = Path(__file__).resolve().parents[1] / "models" / "kitti"
 STAGES = {"voxelize", "carve", "structure", "graph", "latent", "decode", "observe", "total"}
 
 
@@ -131,3 +134,29 @@ def test_semantics_on_a_given_structure(pipeline, scan):
     np.testing.assert_array_equal(result.split_grid, given)
     with pytest.raises(DataFormatError, match="split grid"):
         pipeline.complete(points, labels, structure=np.zeros((4, 4, 4), dtype=bool))
+
+
+def test_zero_steps_take_the_model_dirs_default(models, scan, tmp_path):
+    import shutil
+
+    from olsd_ros.models_dir import FALLBACK_STEPS, default_steps
+
+    points, labels = scan
+    assert default_steps(models) == (FALLBACK_STEPS, FALLBACK_STEPS)  # no defaults.yaml
+    local = tmp_path / "models"
+    shutil.copytree(models, local)
+    (local / "defaults.yaml").write_text("structure_steps: 3\nlatent_steps: 2\n")
+    assert default_steps(local) == (3, 2)
+    pipe = CompletionPipeline.from_pretrained(local, "cpu")
+    resolved = pipe.complete(points, labels, SamplingOptions(0, 0, seed=1))
+    explicit = pipe.complete(points, labels, SamplingOptions(3, 2, seed=1))
+    assert np.array_equal(resolved.grid, explicit.grid)
+    assert "DDIM steps 3 + 2 (the model dir's default)" in resolved.notes
+    assert not any("default" in n for n in explicit.notes)
+    (local / "defaults.yaml").write_text("structure_steps: three\n")
+    with pytest.raises(OlsdError, match="defaults.yaml: needs integer structure_steps and latent_steps"):
+        default_steps(local)
+    with pytest.raises(OlsdError, match="steps must be >= 0"):
+        SamplingOptions(-1, 1)
+    shipped = [default_steps(KITTI_MODELS), default_steps(KITTI_MODELS.parent / "indoor")]
+    assert shipped == [(1, 1), (3, 3)]

@@ -21,8 +21,9 @@ if TYPE_CHECKING:
 def _common(p: argparse.ArgumentParser, steps: int = 10) -> None:
     p.add_argument("--model", required=True, help="model dir with vae/, structure/, latent/ (e.g. models/kitti)")
     p.add_argument("--out", required=True, help="output voxel .label file (uint16 raw ids)")
-    p.add_argument("--structure-steps", type=int, default=steps, help=f"DDIM steps of stage 1 (default {steps})")
-    p.add_argument("--latent-steps", type=int, default=steps, help=f"DDIM steps of stage 2 (default {steps})")
+    shown = "the model dir's defaults.yaml" if steps == 0 else str(steps)
+    p.add_argument("--structure-steps", type=int, default=steps, help=f"DDIM steps of stage 1 (default {shown})")
+    p.add_argument("--latent-steps", type=int, default=steps, help=f"DDIM steps of stage 2 (default {shown})")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--samples", type=int, default=1, help="samples; >1 also writes OUT.uncertainty.npy")
     p.add_argument("--repaint", type=int, nargs=2, metavar=("JUMP", "N"), help="RePaint jump length and count")

@@ -33,9 +33,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "or an lmscnet stage dir (e.g. models/kitti/lmscnet)")
     p.add_argument("--preset", default="kitti", help="scene preset of the scan baseline (olsd: the model's)")
     p.add_argument("--structure-steps", type=int, default=COMPLETION_STEPS,
-                   help=f"DDIM steps of stage 1 ({COMPLETION_STEPS}: the node's default)")
+                   help="DDIM steps of stage 1 (default 0: the model dir's measured default, as the node)")
     p.add_argument("--latent-steps", type=int, default=COMPLETION_STEPS,
-                   help=f"DDIM steps of stage 2 ({COMPLETION_STEPS}: the node's default)")
+                   help="DDIM steps of stage 2 (default 0: the model dir's measured default, as the node)")
     p.add_argument("--mask-mode", choices=MASK_MODES, default=COMPLETION_MASK_MODE,
                    help="what the scan pins: hit cells, or also ray-carved free cells (default)")
     add_conditioning_args(p)

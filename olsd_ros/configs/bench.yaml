@@ -5,7 +5,7 @@ threads: 2                 # torch threads of each evaluation job: the whole 2-c
 default: default           # the setting the node ships with (launch_configs/completion.yaml)
 quality: quality
 settings:
-  default: {structure_steps: 1, latent_steps: 1}
+  default: {structure_steps: 0, latent_steps: 0}    # each model dir's defaults.yaml (kitti 1 + 1, indoor 3 + 3)
   quality: {structure_steps: 20, latent_steps: 20}
 steps_sweep: [1, 2, 3, 5, 10, 20]   # DDIM steps of both stages (1: the one-step x0 estimate)
 sweep_frames: 2                # GT frames per held-out sequence in the sweep

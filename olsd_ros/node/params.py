@@ -58,10 +58,10 @@ PARAMS: tuple[ParamSpec, ...] = (
               "empty = the shipped models of `scene`", read_only=True),
     ParamSpec("device", "auto", "torch device for inference; auto = cuda when available, else cpu",
               choices=DEVICES, read_only=True),
-    ParamSpec("structure_steps", COMPLETION_STEPS, "diffusion steps of the structure (occupancy) stage",
-              low=1, high=MAX_STEPS),
-    ParamSpec("latent_steps", COMPLETION_STEPS, "diffusion steps of the latent (semantics) stage",
-              low=1, high=MAX_STEPS),
+    ParamSpec("structure_steps", COMPLETION_STEPS, "diffusion steps of the structure (occupancy) stage; 0 = the "
+              "model dir's measured default (its defaults.yaml: kitti 1, indoor 3)", low=0, high=MAX_STEPS),
+    ParamSpec("latent_steps", COMPLETION_STEPS, "diffusion steps of the latent (semantics) stage; 0 = the model "
+              "dir's measured default (kitti 1, indoor 3)", low=0, high=MAX_STEPS),
     ParamSpec("mask_mode", COMPLETION_MASK_MODE, "what the observation pins: occupied voxels only, or occupied + "
               "ray-carved free space (tristate)", choices=MASK_MODES),
     ParamSpec("conditioning", COMPLETION_CONDITIONING, "how both stages use the scan: learned (scan-conditioned "
