@@ -31,9 +31,9 @@ model:
   - height
   cond_dropout: 0.15
 provenance:
-  steps: 1000
-  seed: 0
-  wall_time_s: 1139.7
+  steps: 1500
+  seed: 1
+  wall_time_s: 2497.9
   world_size: 1
   device: cpu
   data:
@@ -44,18 +44,42 @@ provenance:
     - '02'
     - '03'
     - '04'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
+    - '28'
+    - '29'
     val_sequences:
     - '05'
     augment: true
   train:
-    steps: 1000
+    steps: 1500
     batch_size: 4
-    lr: 0.00025
+    lr: 0.0003
     weight_decay: 0.01
     betas:
     - 0.9
     - 0.99
-    warmup_steps: 20
+    warmup_steps: 50
     grad_clip: 1.0
     ema_decay: 0.995
     num_workers: 0
@@ -63,14 +87,14 @@ provenance:
     ckpt_every: 100
     log_every: 25
     eval_batches: 3
-  git_revision: 980b3674d29cff62666b571edb94f72c790097a6-dirty
+  git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-15T04:39:06Z'
+  date: '2026-12-17T17:10:12Z'
   init_from:
-    dir: runs/structure_kitti_cond/model
-    sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
-    steps: 3500
-    wall_time_s: 2938.1
+    dir: models/kitti/structure
+    sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457
+    steps: 1000
+    wall_time_s: 1139.7
     data:
       root: data/synth_kitti_train
       train_sequences:
@@ -82,8 +106,24 @@ provenance:
       val_sequences:
       - '05'
       augment: true
-    init_from: null
+    init_from:
+      dir: runs/structure_kitti_cond/model
+      sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
+      steps: 3500
+      wall_time_s: 2938.1
+      data:
+        root: data/synth_kitti_train
+        train_sequences:
+        - '00'
+        - '01'
+        - '02'
+        - '03'
+        - '04'
+        val_sequences:
+        - '05'
+        augment: true
+      init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457
+  sha256: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
