@@ -46,6 +46,8 @@ def test_short_soak_keeps_serving_with_flat_memory(models, tmp_path, monkeypatch
     assert node["pipeline errors"] == 0 and node["rejected"] == 0
     assert node["scans received"] >= 0.9 * COUNT and node["scans processed"] >= stats["answered"]
     assert 0 <= node["scans received"] - node["scans processed"] - node["queue drops"] <= 1  # at most one in flight
+    # every completion is fused at its pose (a few at the start may precede the odometry's discovery)
+    assert node["scans processed"] - 3 <= node["fused scans"] <= node["scans processed"] and node["fused scans"] >= 1
     assert stats["rss_growth_mb"] < RSS_GROWTH_BOUND_MB, stats
     assert all(math.isfinite(stats["latency_ms"][p]) for p in ("p50", "p90", "p99"))
 

@@ -5,7 +5,9 @@ node's RSS over time, its growth after warm-up, end-to-end latency percentiles a
     olsd soak --model DIR --seq SEQ --count 1000 --rate 10            # other models, another sequence
 
 Scans are a SemanticKITTI sequence (default: the real sample in test/data of a source checkout; looped), published
-best effort as a driver would, each with its own stamp; an answer is the ~/completed_map with that stamp. A scan the
+best effort as a driver would, each with its own stamp and, on the node's ~/odom, a pose driving 1 m further along x
+per scan (so the node's fused map slides its window over a kilometre in 1,000 scans); an answer is the
+~/completed_map with that stamp. A scan the
 node is still busy with when the next arrives is dropped by its queue (counted in /diagnostics as "queue drops"): at
 10 Hz most scans are dropped when a completion takes longer than 100 ms. Ctrl-C stops the replay and still reports
 what was measured.
@@ -39,7 +41,9 @@ CLOUD_TOPIC = "/velodyne_points"
 ANSWER_TOPIC = "/completion_node/completed_map"
 DIAG_NAME = "completion_node: semantic completion"
 NODE_COUNTERS = ("scans received", "scans processed", "queue drops", "rejected", "pipeline errors",
-                 "total median ms", "end_to_end median ms")
+                 "total median ms", "end_to_end median ms", "fused scans", "fusion skipped (no pose)",
+                 "fusion skipped (pose gate)", "fusion median ms")
+ODOM_TOPIC = "/completion_node/odom"
 
 
 @dataclass
@@ -124,6 +128,7 @@ class Replayer:
     def __init__(self, domain: int) -> None:
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
+        from nav_msgs.msg import Odometry
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.qos import qos_profile_sensor_data
         from rclpy.signals import SignalHandlerOptions
@@ -137,6 +142,7 @@ class Replayer:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.publisher = self.node.create_publisher(PointCloud2, CLOUD_TOPIC, qos_profile_sensor_data)
+        self.odometry = self.node.create_publisher(Odometry, ODOM_TOPIC, 50)
         self.node.create_subscription(PointCloud2, ANSWER_TOPIC, self._on_answer, LATCHED)
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
         self.sent_at: dict[int, float] = {}
@@ -162,7 +168,14 @@ class Replayer:
             self.executor.spin_once(timeout_sec=min(0.01, max(0.0, deadline - time.monotonic())))
 
     def publish(self, msg: Any, index: int) -> None:
-        """Publish `msg` stamped index + 1 s (stamps identify the answers)."""
+        """Publish `msg` stamped index + 1 s (stamps identify the answers), after its pose: x = index m."""
+        from nav_msgs.msg import Odometry
+
+        odom = Odometry()
+        odom.header.frame_id, odom.child_frame_id = "odom", "velodyne"
+        odom.header.stamp.sec = index + 1
+        odom.pose.pose.position.x, odom.pose.pose.orientation.w = float(index), 1.0
+        self.odometry.publish(odom)
         msg.header.stamp.sec, msg.header.stamp.nanosec = index + 1, 0
         self.sent_at[index + 1] = time.monotonic()
         self.publisher.publish(msg)
