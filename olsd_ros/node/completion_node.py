@@ -404,8 +404,9 @@ class CompletionNode(Node):
         st = self.mapper.stats
         info = {"fused scans": str(st.fused), "fusion skipped (no pose)": str(st.no_pose),
                 "fusion skipped (pose gate)": str(st.skipped), "fusion resets (pose gate)": str(st.resets),
-                "last fusion issue": st.last_issue,
-                "fusion median ms": f"{np.median(st.ms):.1f}" if st.ms else "-"}
+                "last fusion issue": st.last_issue}
+        if st.ms:
+            info["fusion median ms"] = f"{np.median(st.ms):.1f}"
         if isinstance(self.poses, OdomPoses):
             info["odometry messages ignored"] = str(self.poses.rejected)
         return info
