@@ -21,23 +21,23 @@ model:
   cond_dropout: 0.1
   scale:
     mean:
-    - -0.010027417296744731
-    - 0.02727401917592907
-    - -0.29537740580551836
-    - -0.2080499507914247
-    - -0.14402898142696008
-    - -0.051645848287868903
-    - -0.09276558940380045
-    - 0.09879478510089179
-    - -0.09713005006773388
-    - -0.5339844115517894
-    - -0.3207869419058611
-    - -0.09515114705362737
-    - -0.21689134015700687
-    - 0.19556785552273523
-    - -0.09262990410223956
-    - -0.2730393486224455
-    std: 1.4173681803777258
+    - 0.037542776378972326
+    - -0.013371429912660045
+    - -0.29690210099853154
+    - -0.21480449691223039
+    - -0.11431457175853639
+    - -0.10280927349032429
+    - -0.055592751014322296
+    - 0.1242592905036425
+    - -0.028356540846922892
+    - -0.5063955525095718
+    - -0.33710417000866366
+    - -0.06059269836304588
+    - -0.27081667212836935
+    - 0.17657839645461573
+    - -0.059135345757933916
+    - -0.23122567609209546
+    std: 1.409072345835923
   vae_sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
   eval:
     timesteps:
@@ -49,19 +49,19 @@ model:
     samples: 1
     steps: 3
 provenance:
-  steps: 4500
-  seed: 0
-  wall_time_s: 4880.3
+  steps: 4000
+  seed: 1
+  wall_time_s: 4530.8
   world_size: 1
   device: cpu
   data:
     vae: models/kitti/vae
     root: data/synth_kitti_train
-    cache: runs/latent_cache_kitti_long_train
+    cache: runs/latent_cache_kitti_train30
     val_root: data/synth_kitti_val
     val_cache: runs/latent_cache_kitti_long_val
     segment: models/kitti/segment
-    condition: runs/latent_cond_kitti_train
+    condition: runs/latent_cond_kitti_train30
     val_condition: runs/latent_cond_kitti_val
     train_sequences:
     - '00'
@@ -70,14 +70,38 @@ provenance:
     - '03'
     - '04'
     - '05'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
+    - '28'
+    - '29'
     val_sequences:
     - '00'
     - '01'
     - '02'
   train:
-    steps: 4500
+    steps: 4000
     batch_size: 2
-    lr: 0.0005
+    lr: 0.0003
     weight_decay: 0.01
     betas:
     - 0.9
@@ -92,8 +116,34 @@ provenance:
     eval_batches: 6
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-15T07:44:21Z'
+  date: '2026-12-17T17:54:21Z'
+  init_from:
+    dir: models/kitti/latent
+    sha256: ed08d476f8cfeef12b28050a2ece7db128e66d142035563ede1aa33fe042bbc2
+    steps: 4500
+    wall_time_s: 4880.3
+    data:
+      vae: models/kitti/vae
+      root: data/synth_kitti_train
+      cache: runs/latent_cache_kitti_long_train
+      val_root: data/synth_kitti_val
+      val_cache: runs/latent_cache_kitti_long_val
+      segment: models/kitti/segment
+      condition: runs/latent_cond_kitti_train
+      val_condition: runs/latent_cond_kitti_val
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      - '05'
+      val_sequences:
+      - '00'
+      - '01'
+      - '02'
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: ed08d476f8cfeef12b28050a2ece7db128e66d142035563ede1aa33fe042bbc2
+  sha256: a91d98d76bea6ce75338eb61a501e6bd8d54ba2ce4c0b489625e8803c9d294ad
