@@ -16,30 +16,30 @@ model:
   head_dilations:
   - 1
   class_weights:
-  - 0.05882
-  - 0.08282
-  - 0.11918
+  - 0.0529
+  - 0.07056
+  - 0.09915
   - 1.0
+  - 0.09972
   - 1.0
+  - 0.09821
+  - 0.11272
   - 1.0
-  - 0.12354
-  - 0.13487
-  - 1.0
-  - 0.07534
-  - 0.08581
-  - 0.07859
-  - 0.14308
-  - 0.0824
-  - 0.08801
-  - 0.07699
-  - 0.09467
-  - 0.07775
-  - 0.10451
-  - 0.16119
+  - 0.06633
+  - 0.07282
+  - 0.06871
+  - 0.09317
+  - 0.07218
+  - 0.0788
+  - 0.06761
+  - 0.08095
+  - 0.06709
+  - 0.08822
+  - 0.10953
 provenance:
-  steps: 1500
-  seed: 0
-  wall_time_s: 1903.7
+  steps: 2000
+  seed: 1
+  wall_time_s: 3050.6
   world_size: 1
   device: cpu
   data:
@@ -50,6 +50,30 @@ provenance:
     - '02'
     - '03'
     - '04'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
+    - '28'
+    - '29'
     val_sequences:
     - '05'
     augment: true
@@ -57,9 +81,9 @@ provenance:
     - 128
     - 128
   train:
-    steps: 1500
+    steps: 2000
     batch_size: 2
-    lr: 0.001
+    lr: 0.0005
     weight_decay: 0.01
     betas:
     - 0.9
@@ -72,14 +96,14 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 5
-  git_revision: 9a4248f4e829f201ffa9927d707e5bad495476e8
+  git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-15T06:53:43Z'
+  date: '2026-12-17T18:02:24Z'
   init_from:
     dir: models/kitti/lmscnet
-    sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+    sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
     steps: 1500
-    wall_time_s: 1807.4
+    wall_time_s: 1903.7
     data:
       root: data/synth_kitti_train
       train_sequences:
@@ -96,9 +120,9 @@ provenance:
       - 128
     init_from:
       dir: models/kitti/lmscnet
-      sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
-      steps: 1600
-      wall_time_s: 1149.0
+      sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+      steps: 1500
+      wall_time_s: 1807.4
       data:
         root: data/synth_kitti_train
         train_sequences:
@@ -113,8 +137,27 @@ provenance:
         crop:
         - 128
         - 128
-      init_from: null
+      init_from:
+        dir: models/kitti/lmscnet
+        sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+        steps: 1600
+        wall_time_s: 1149.0
+        data:
+          root: data/synth_kitti_train
+          train_sequences:
+          - '00'
+          - '01'
+          - '02'
+          - '03'
+          - '04'
+          val_sequences:
+          - '05'
+          augment: true
+          crop:
+          - 128
+          - 128
+        init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
+  sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
