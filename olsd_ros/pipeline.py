@@ -314,11 +314,12 @@ class CompletionPipeline:
     @torch.no_grad()
     def generate(self, seed: int = 0, structure_steps: int = 10, latent_steps: int = 10,
                  num_samples: int = 1) -> Completion:
-        """An unconditional scene."""
-        t0, timer = time.perf_counter(), _Timer(self.device)
-        opts = SamplingOptions(structure_steps, latent_steps, seed=seed, num_samples=num_samples)
+        """An unconditional scene (steps 0: the model dir's default)."""
+        t0, timer, notes = time.perf_counter(), _Timer(self.device), []
+        opts = self._resolve_steps(SamplingOptions(structure_steps, latent_steps, seed=seed, num_samples=num_samples),
+                                   notes)
         grids, split = self._run(None, None, opts, timer)
-        return self._finish(grids, split, np.zeros(self.spec.grid, dtype=np.uint8), timer, [], t0)
+        return self._finish(grids, split, np.zeros(self.spec.grid, dtype=np.uint8), timer, notes, t0)
 
     @torch.no_grad()
     def extend(self, scene: np.ndarray, shift: int, seed: int = 0, structure_steps: int = 10,
@@ -339,13 +340,14 @@ class CompletionPipeline:
         cells = shift // step
         state = np.where(occ, carving.OCCUPIED, carving.FREE).astype(np.uint8)
         state[self.spec.coarse[0] - cells:] = carving.UNKNOWN
-        opts = SamplingOptions(structure_steps, latent_steps, "tristate", repaint, seed, num_samples,
-                               conditioning="blend")
+        notes = [f"shifted by {shift} voxels along x"]
+        opts = self._resolve_steps(SamplingOptions(structure_steps, latent_steps, "tristate", repaint, seed,
+                                                   num_samples, conditioning="blend"), notes)
         grids, split = self._run(state, known, opts, timer)
         fine = np.where(known == 0, carving.FREE, np.where(known == IGNORE, carving.UNKNOWN, carving.OCCUPIED))
         fine = fine.astype(np.uint8)
         fine[scene.shape[0] - shift:] = carving.UNKNOWN
         grids = enforce_observation(grids, fine, known)
-        result = self._finish(grids, split, known, timer, [f"shifted by {shift} voxels along x"], t0)
+        result = self._finish(grids, split, known, timer, notes, t0)
         result.visibility = fine
         return result
