@@ -172,7 +172,7 @@ def test_diagnostics_levels_and_latency_keys():
 
 @pytest.mark.parametrize(("name", "value", "words"), [
     ("scene", "mars", "one of indoor, kitti"), ("device", "tpu", "auto, cpu, cuda"),
-    ("mask_mode", "all", "occupied, tristate"), ("structure_steps", 0, ">= 1"), ("latent_steps", 5000, "<= 1000"),
+    ("mask_mode", "all", "occupied, tristate"), ("structure_steps", -1, ">= 0"), ("latent_steps", 5000, "<= 1000"),
     ("seed", -1, ">= 0"), ("max_range", -1.0, ">= 0.0"), ("max_range", float("nan"), "nan"),
     ("marker_rate_hz", 0.0, "> 0.0"), ("use_labels", "yes", "must be a bool"), ("structure_steps", 2.5, "int"),
 ])
@@ -186,7 +186,7 @@ def test_defaults_are_valid_and_match_the_shipped_yaml():
     shipped = yaml.safe_load((REPO / "launch_configs" / "completion.yaml").read_text())
     assert shipped == {"completion_node": {"ros__parameters": {p.name: p.default for p in params.PARAMS}}}
     desc = params.descriptor(params.SPECS["structure_steps"])
-    assert desc.integer_range[0].from_value == 1 and desc.description
+    assert desc.integer_range[0].from_value == 0 and desc.description  # 0: the model dir's default
     assert params.descriptor(params.SPECS["scene"]).read_only
 
 

@@ -88,6 +88,7 @@ class FusedMap:
         self.origin: np.ndarray | None = None  # int64 [3]: map index of window voxel (0, 0, 0)
         self.placed = np.zeros(3)  # where the sensor was when the window was placed (m)
         self.scans = 0
+        self.reset()  # writes every page now: the map's memory is taken at start, not as the sensor explores
 
     # ------------------------------------------------------------------------------------------- window
     def reset(self) -> None:
