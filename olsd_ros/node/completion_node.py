@@ -283,10 +283,10 @@ class CompletionNode(Node):
             return
         stamp_ns = header.stamp.sec * 10**9 + header.stamp.nanosec
         pose, why = self.poses.lookup(stamp_ns, header.frame_id)
-        confidence = None if completion.uncertainty is None else 1.0 - completion.uncertainty
         with self._lock:
             if generation != self._generation:
                 return
+        confidence = None if completion.uncertainty is None else 1.0 - completion.uncertainty
         verdict = self.mapper.add(completion.grid, completion.visibility, stamp_ns, pose, confidence, why)
         if verdict.action != FUSE:
             self._warn_fusion(verdict.reason, key=verdict.action + verdict.reason.split(":")[0])

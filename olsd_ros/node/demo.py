@@ -42,7 +42,6 @@ from olsd_ros.models_dir import check_model_dir, default_model_dir
 from olsd_ros.node.process import large_data_profile, node_command, node_process
 from olsd_ros.spec import KITTI
 from olsd_ros.synth.writer import SynthOptions, synthesize
-from olsd_ros.transforms import matrix_to_quaternion
 from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev
 
 DOMAIN_ID = 150 + os.getpid() % 80
@@ -157,15 +156,9 @@ class Feeder:
 
     def send_pose(self, stamp_ns: int, pose: np.ndarray) -> None:
         """The sensor's pose at a scan's stamp, as the odometry of the velodyne frame in odom."""
-        from nav_msgs.msg import Odometry
+        from olsd_ros.node.poses import odometry_message
 
-        msg = Odometry()
-        msg.header.frame_id, msg.child_frame_id = "odom", "velodyne"
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns, 10**9)
-        p, q = msg.pose.pose.position, msg.pose.pose.orientation
-        p.x, p.y, p.z = (float(v) for v in pose[:3, 3])
-        q.x, q.y, q.z, q.w = (float(v) for v in matrix_to_quaternion(pose))
-        self.odometry.publish(msg)
+        self.odometry.publish(odometry_message(stamp_ns, pose))
 
     def complete(self, cloud: CloudFrame, timeout: float, pose: np.ndarray) -> Answer:
         """Publish one scan (re-sent until the node has received it), its pose before it, and wait up to

@@ -14,13 +14,24 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 
 from olsd_ros.fusion.pose_buffer import PoseBuffer
-from olsd_ros.transforms import offset_matrix, quaternion_to_matrix
+from olsd_ros.transforms import matrix_to_quaternion, offset_matrix, quaternion_to_matrix
 
 
 class PoseSource(Protocol):
     def lookup(self, stamp_ns: int, frame_id: str) -> tuple[np.ndarray | None, str]: ...
 
     def clear(self) -> None: ...
+
+
+def odometry_message(stamp_ns: int, pose: np.ndarray, parent: str = "odom", child: str = "velodyne") -> Odometry:
+    """nav_msgs/Odometry of `child` in `parent` at `stamp_ns` with pose [4, 4] (what OdomPoses reads)."""
+    msg = Odometry()
+    msg.header.frame_id, msg.child_frame_id = parent, child
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(stamp_ns), 10**9)
+    p, q = msg.pose.pose.position, msg.pose.pose.orientation
+    p.x, p.y, p.z = (float(v) for v in pose[:3, 3])
+    q.x, q.y, q.z, q.w = (float(v) for v in matrix_to_quaternion(pose))
+    return msg
 
 
 def tf_available() -> bool:

@@ -169,13 +169,11 @@ class Replayer:
 
     def publish(self, msg: Any, index: int) -> None:
         """Publish `msg` stamped index + 1 s (stamps identify the answers), after its pose: x = index m."""
-        from nav_msgs.msg import Odometry
+        from olsd_ros.node.poses import odometry_message
 
-        odom = Odometry()
-        odom.header.frame_id, odom.child_frame_id = "odom", "velodyne"
-        odom.header.stamp.sec = index + 1
-        odom.pose.pose.position.x, odom.pose.pose.orientation.w = float(index), 1.0
-        self.odometry.publish(odom)
+        pose = np.eye(4)
+        pose[0, 3] = float(index)
+        self.odometry.publish(odometry_message((index + 1) * 10**9, pose))
         msg.header.stamp.sec, msg.header.stamp.nanosec = index + 1, 0
         self.sent_at[index + 1] = time.monotonic()
         self.publisher.publish(msg)
