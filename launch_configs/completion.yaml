@@ -12,6 +12,7 @@ completion_node:
     conditioning: auto         # both stages: learned (scan-conditioned models), blend, both; auto = measured default
     guidance: 1.0              # 0..20 classifier-free guidance scale of a learned conditioning (1 = none)
     segment: true              # no label field: label hit voxels with the model dir's segment/ front end
+    refine: true               # re-label the completion with the model dir's refine/ head (scan-aware)
     use_labels: true           # use the cloud's integer `label` field (raw taxonomy ids) when it has one
     seed: 0                    # 0..2^31-1 sampler seed
     max_range: 0.0             # m; drop points farther from the sensor; 0 = no limit

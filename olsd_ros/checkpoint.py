@@ -123,12 +123,13 @@ def _read_weights(path: Path, expected_sha256: str, where: Path) -> dict[str, to
         raise CheckpointError(f"{path}: sha256 {actual[:12]}... does not match {where} ({expected_sha256[:12]}...); "
                               "the file is truncated, corrupt or not the one this config describes: restore both "
                               "files of the model together")
-    if data.startswith(PICKLE_MAGIC):
-        raise CheckpointError(f"{path}: a pickle / torch.save file, not safetensors; weights are never unpickled "
-                              "(that can run code): convert it with safetensors.torch.save_file")
-    try:
+    try:  # parsed first: a safetensors header length can start with the pickle byte 0x80 too
         return load(data)
     except (SafetensorError, ValueError, OSError) as exc:
+        if data.startswith(PICKLE_MAGIC):
+            raise CheckpointError(f"{path}: a pickle / torch.save file, not safetensors; weights are never "
+                                  "unpickled (that can run code): convert it with safetensors.torch.save_file"
+                                  ) from None
         raise CheckpointError(f"{path}: unreadable safetensors file ({exc}); restore or re-save the model") from None
 
 

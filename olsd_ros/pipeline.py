@@ -41,6 +41,8 @@ from olsd_ros.models_dir import (
 )
 from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.options import DEFAULT_OPTIONS, SamplingOptions
+from olsd_ros.refine.pretrained import STAGE as REFINE_STAGE
+from olsd_ros.refine.pretrained import Refiner
 from olsd_ros.segment.model import STAGE as SEGMENT_STAGE
 from olsd_ros.segment.model import Segmenter
 from olsd_ros.spec import SceneSpec, get_spec
@@ -94,9 +96,10 @@ class CompletionPipeline:
 
     def __init__(self, spec: SceneSpec, vae: GraphVAE, structure: StructureModel, latent: LatentModel,
                  device: torch.device, segmenter: Segmenter | None = None,
-                 default_steps: tuple[int, int] = (FALLBACK_STEPS, FALLBACK_STEPS)) -> None:
+                 default_steps: tuple[int, int] = (FALLBACK_STEPS, FALLBACK_STEPS),
+                 refiner: Refiner | None = None) -> None:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
-        self.segmenter, self.default_steps = segmenter, default_steps
+        self.segmenter, self.default_steps, self.refiner = segmenter, default_steps, refiner
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -119,7 +122,10 @@ class CompletionPipeline:
         segmenter = None
         if (model_dir / SEGMENT_STAGE / "config.yaml").is_file():
             segmenter = Segmenter.from_pretrained(model_dir / SEGMENT_STAGE, dev, spec.name)
-        return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir))
+        refiner = None
+        if (model_dir / REFINE_STAGE / "config.yaml").is_file():
+            refiner = Refiner.from_pretrained(model_dir, dev, spec.name)
+        return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir), refiner)
 
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
@@ -240,7 +246,7 @@ class CompletionPipeline:
     @torch.no_grad()
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, opts: SamplingOptions = DEFAULT_OPTIONS,
                  *, max_range: float = 80.0, keep_observed: bool = True, structure: np.ndarray | None = None,
-                 segment: bool = True) -> Completion:
+                 segment: bool = True, refine: bool = True) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
         opts: how to sample (SamplingOptions). Stage 1 is conditioned on the scan's coarse evidence and / or
@@ -252,7 +258,9 @@ class CompletionPipeline:
         (`conditioning` learned, the auto default: the sparse encoding of a cell's few hits is no anchor) or as
         well (both). keep_observed (the default; off only for ablations) applies the observation to the decoded
         grids: every hit voxel occupied (with its label where known, else a class the prediction gives nearby),
-        every voxel carved by the scan's rays (mask_mode tristate) empty. min_seen (blending): a non-empty
+        every voxel carved by the scan's rays (mask_mode tristate) empty; then the refinement head (`refine/`, if
+        the model dir has one and `refine`) re-labels the voxels not carved, seeing the scan's fine tri-state, and
+        the observation holds for its output too. min_seen (blending): a non-empty
         cell's latent is pinned to its encoded hits only when the scan saw at least this share of its voxels
         (else stage 2 completes it). A scan with no point inside the volume degrades to generation (and says so
         in `notes`).
@@ -307,6 +315,11 @@ class CompletionPipeline:
         if keep_observed:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)
+            if refine and self.refiner is not None:
+                with timer("refine"):
+                    grids = self.refiner.apply(grids, fine)
+                    if labels is not None:  # the scan's own labels stay on its hits
+                        grids = enforce_observation(grids, fine, known)
         result = self._finish(grids, split, observed, timer, notes, t0)
         result.visibility = fine
         return result

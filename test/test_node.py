@@ -63,10 +63,10 @@ class EchoPipeline:
         self.calls: list[dict] = []
         self.fail_next = False
 
-    def complete(self, points, labels=None, opts=DEFAULT_OPTIONS, *, max_range=80.0, segment=True):
+    def complete(self, points, labels=None, opts=DEFAULT_OPTIONS, *, max_range=80.0, segment=True, refine=True):
         self.calls.append(dict(n=len(points), labels=labels, structure_steps=opts.structure_steps,
                                mask_mode=opts.mask_mode, max_range=max_range, conditioning=opts.conditioning,
-                               guidance=opts.guidance))
+                               guidance=opts.guidance, refine=refine))
         if self.fail_next:
             self.fail_next = False
             raise RuntimeError("injected pipeline failure")

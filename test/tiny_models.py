@@ -27,7 +27,8 @@ def _train(stage: str, tmp: Path, data: dict, steps: int | None = None, config: 
 
 def tiny_model_dir(tmp: Path) -> Path:
     """tmp/models/{vae,structure,latent}: tiny models trained a few steps on toy sequences 00 and 01, the
-    structure and latent models scan-conditioned, with a segmentation front end; tmp/models_blend: unconditional
+    structure and latent models scan-conditioned, with a segmentation front end and a refinement head trained on
+    their completions; tmp/models_blend: unconditional
     structure and latent models and no front end (a model dir from before scan conditioning)."""
     data = write_toy_sequences(tmp / "data", {"00": 4, "01": 2}, scans=True)
     split = {"root": str(data), "train_sequences": ["00"], "val_sequences": ["01"]}
@@ -44,4 +45,7 @@ def tiny_model_dir(tmp: Path) -> Path:
         shutil.copytree(src, tmp / "models" / name)
     for name, src in (("vae", vae), ("structure", structure), ("latent", latent)):
         shutil.copytree(src, tmp / "models_blend" / name)
+    refine = _train("refine", tmp, {**split, "model": str(tmp / "models"), "cache": str(tmp / "refine_cache"),
+                                    "val_cache": str(tmp / "refine_cache"), "crop": [64, 64]})
+    shutil.copytree(refine, tmp / "models" / "refine")
     return tmp / "models"

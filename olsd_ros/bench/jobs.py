@@ -69,6 +69,8 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
         rows[f"olsd {cfg.default}, min-seen 0.5"] = (*_olsd(scene, default, "--min-seen", "0.5"), *seed)
     if (Path(scene.models) / "segment" / "config.yaml").is_file():
         rows[f"olsd {cfg.default}, no front end"] = (*_olsd(scene, default, "--no-segment"), *seed)
+    if (Path(scene.models) / "refine" / "config.yaml").is_file():
+        rows[f"olsd {cfg.default}, no refine head"] = (*_olsd(scene, default, "--no-refine"), *seed)
     rows[f"olsd {cfg.quality}"] = (*_olsd(scene, quality), *seed)
     rows[f"olsd {cfg.default}, hits only"] = (*_olsd(scene, default, "--mask-mode", "occupied"), *seed)
     rows["scan alone"] = ("--method", "scan", "--preset", scene.name)
@@ -109,7 +111,8 @@ def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool
     if real is not None and real.scene in scenes:
         scene = cfg.scene(real.scene)
         rows = scene_entries(cfg, scene, with_lmscnet[scene.name])
-        for entry in (f"olsd {cfg.default}", "scan alone", "lmscnet", f"oracle labels: olsd {cfg.default}+labels",
+        for entry in (f"olsd {cfg.default}", f"olsd {cfg.default}, no refine head", "scan alone", "lmscnet",
+                      f"oracle labels: olsd {cfg.default}+labels",
                       "oracle labels: scan+labels"):
             if entry in rows:
                 jobs.append(Job(f"real/{_slug(entry)}", "real", scene.name, entry, real.sequence,

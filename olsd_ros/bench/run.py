@@ -75,7 +75,7 @@ def model_sizes(cfg: BenchConfig, scenes: tuple[str, ...]) -> dict[str, dict[str
     sizes: dict[str, dict[str, dict[str, float]]] = {}
     for name in scenes:
         root = Path(cfg.scene(name).models)
-        for stage in ("vae", "structure", "latent", "segment", "lmscnet"):
+        for stage in ("vae", "structure", "latent", "segment", "refine", "lmscnet"):
             path = root / stage / "model.safetensors"
             if path.is_file():
                 with safe_open(str(path), "pt") as f:

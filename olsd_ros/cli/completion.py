@@ -89,7 +89,8 @@ def run_complete(args: argparse.Namespace) -> int:
         labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
     opts = SamplingOptions(args.structure_steps, args.latent_steps, args.mask_mode, _repaint(args), args.seed,
                            args.samples, args.conditioning, args.guidance, args.min_seen)
-    result = pipeline.complete(scan[:, :3], labels, opts, max_range=args.max_range, segment=not args.no_segment)
+    result = pipeline.complete(scan[:, :3], labels, opts, max_range=args.max_range, segment=not args.no_segment,
+                               refine=not args.no_refine)
     return _write(args, pipeline, result, "completion")
 
 

@@ -69,7 +69,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def add_conditioning_args(p: argparse.ArgumentParser) -> None:
-    """--conditioning, --guidance, --no-segment (shared by `olsd eval` and `olsd complete`)."""
+    """--conditioning, --guidance, --min-seen, --no-segment, --no-refine (shared by `olsd eval` and `olsd complete`)."""
     p.add_argument("--conditioning", choices=CONDITIONING_MODES, default=COMPLETION_CONDITIONING,
                    help="both stages: learned (scan-conditioned models), blend (training-free blending), both; "
                    "auto (default): each stage's measured default where its model is scan-conditioned, else blend")
@@ -80,6 +80,8 @@ def add_conditioning_args(p: argparse.ArgumentParser) -> None:
                    f"{COMPLETION_MIN_SEEN}; 0: every non-empty cell)")
     p.add_argument("--no-segment", action="store_true", help="olsd without scan labels: do not label the hit "
                    "voxels with the model dir's segmentation front end (segment/)")
+    p.add_argument("--no-refine", action="store_true", help="olsd without the model dir's refinement head "
+                   "(refine/): the decoded completion as it is")
 
 
 def settings(args: argparse.Namespace) -> EvalSettings:
@@ -91,7 +93,8 @@ def settings(args: argparse.Namespace) -> EvalSettings:
     return EvalSettings(args.input, args.out, method=args.method, model=args.model, preset=args.preset,
                         structure_steps=args.structure_steps, latent_steps=args.latent_steps,
                         mask_mode=args.mask_mode, conditioning=args.conditioning, guidance=args.guidance,
-                        segment=not args.no_segment, min_seen=args.min_seen, use_labels=args.use_labels,
+                        segment=not args.no_segment, refine=not args.no_refine, min_seen=args.min_seen,
+                        use_labels=args.use_labels,
                         keep_observed=not args.no_keep_observed,
                         structure=args.structure,
                         seed=args.seed, max_range=args.max_range, device=args.device, frames=args.frames,

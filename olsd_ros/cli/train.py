@@ -12,11 +12,13 @@ TASKS = {
     "latent": "olsd_ros.latent.task:LatentTask",
     "lmscnet": "olsd_ros.lmscnet.task:LMSCNetTask",
     "segment": "olsd_ros.segment.task:SegmentTask",
+    "refine": "olsd_ros.refine.task:RefineTask",
 }
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("train", help="train a stage (vae, structure, latent, segment) or the lmscnet baseline",
+    p = subparsers.add_parser("train", help="train a stage (vae, structure, latent, segment, refine) or the "
+                                            "lmscnet baseline",
                               description="Runs on CPU or CUDA; under `torchrun --nproc_per_node N` it trains "
                                           "with DDP (gloo on CPU, nccl on CUDA) without changes.")
     p.add_argument("stage", choices=sorted(TASKS), help="which model to train")

@@ -67,7 +67,7 @@ class OlsdPredictor:
         opts = SamplingOptions(s.structure_steps, s.latent_steps, s.mask_mode, seed=s.seed,
                                conditioning=s.conditioning, guidance=s.guidance, min_seen=s.min_seen)
         c = self.pipeline.complete(xyz, labels, opts, max_range=s.max_range, keep_observed=s.keep_observed,
-                                   structure=structure, segment=s.segment)
+                                   structure=structure, segment=s.segment, refine=s.refine)
         return Prediction(c.grid, c.timings_ms, c.notes)
 
 

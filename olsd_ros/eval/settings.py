@@ -23,6 +23,7 @@ class EvalSettings:
     conditioning: str = COMPLETION_CONDITIONING
     guidance: float = 1.0
     segment: bool = True
+    refine: bool = True
     min_seen: float = COMPLETION_MIN_SEEN
     use_labels: bool = False
     keep_observed: bool = True

@@ -81,7 +81,7 @@ class Pipeline(Protocol):
     spec: SceneSpec
 
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, opts: SamplingOptions = ..., *,
-                 max_range: float = 80.0, segment: bool = True) -> Completion: ...
+                 max_range: float = 80.0, segment: bool = True, refine: bool = True) -> Completion: ...
 
     def conditioning(self, mode: str) -> str: ...
 
@@ -252,7 +252,7 @@ class CompletionNode(Node):
                                    seed=settings.seed, num_samples=settings.num_samples,
                                    conditioning=settings.conditioning, guidance=settings.guidance)
             completion = self.pipeline.complete(scan.points, scan.labels, opts, max_range=settings.max_range or np.inf,
-                                                segment=settings.segment)
+                                                segment=settings.segment, refine=settings.refine)
             publish_start = time.perf_counter()
             header = Header(stamp=job.msg.header.stamp, frame_id=scan.frame_id)
             if not self._publish(completion, header, settings, job.generation):

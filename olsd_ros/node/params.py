@@ -71,6 +71,8 @@ PARAMS: tuple[ParamSpec, ...] = (
               "second network call per step)", low=0.0, high=20.0),
     ParamSpec("segment", True, "without a label field: label the hit voxels with the model dir's segmentation "
               "front end (segment/) before completion"),
+    ParamSpec("refine", True, "re-label the decoded completion with the model dir's refinement head (refine/), "
+              "which sees the scan's fine hits and carved voxels"),
     ParamSpec("use_labels", True, "use the cloud's integer `label` field (raw ids of the scene taxonomy) "
               "when it has one"),
     ParamSpec("seed", 0, "random seed of the diffusion sampler (same scan + seed = same completion)",
@@ -120,6 +122,7 @@ class Settings:
     conditioning: str
     guidance: float
     segment: bool
+    refine: bool
     use_labels: bool
     seed: int
     max_range: float

@@ -1,0 +1,41 @@
+# Observation-aware refinement head (issue 11 item 6) of the shipped kitti pipeline, sized for a 2-core CPU:
+#   olsd train refine --config olsd_ros/configs/refine_kitti.yaml
+# Trained on the pipeline's own completions of scans no other stage has seen (sequences 30-59 of seed 100):
+#   olsd synth --preset kitti --seed 100 --first 30 --sequences 30 --frames 20 --gt-every 2 --out data/synth_kitti_more
+# The caches are built first (the pipeline of data.model at its default setting, geometry only, ~1 s per frame).
+stage: refine
+spec: kitti
+seed: 0
+device: auto
+threads: 1
+out: runs/refine_kitti
+data:
+  model: models/kitti             # the pipeline whose completions the head refines (its stages' sha256 are kept)
+  root: data/synth_kitti_more
+  train_sequences: ["30", "31", "32", "33", "34", "35", "36", "37", "38", "39", "40", "41", "42", "43", "44", "45", "46", "47", "48", "49", "50", "51", "52", "53", "54", "55", "56", "57"]
+  val_sequences: ["58", "59"]
+  cache: runs/refine_cache_kitti_more
+  val_cache: runs/refine_cache_kitti_more
+  augment: true
+  crop: [128, 128]                # random crops for training; evaluation: whole scenes
+model:
+  embed: 4                        # features per (class, tri-state) of a voxel
+  squeeze: 32                     # BEV channels after the 1x1 conv over height x embed
+  channels: [16, 32, 48]          # 2D U-Net over the BEV: 256, 128, 64
+  groups: 8
+  head_channels: 4                # features per voxel
+  reach: 2                        # classify voxels within 2 voxels (x, y; 1 in z) of the completion's surfaces
+  prior: 4.0                      # initial logit of the input class (an untrained head keeps the completion)
+train:
+  steps: 6000
+  batch_size: 2
+  lr: 0.002
+  weight_decay: 0.01
+  warmup_steps: 50
+  grad_clip: 1.0
+  ema_decay: 0.99
+  num_workers: 0
+  eval_every: 250
+  ckpt_every: 100
+  log_every: 20
+  eval_batches: 5

@@ -1,0 +1,53 @@
+"""Everything needed to rebuild a refinement head: grid, classes and layer sizes."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from olsd_ros.config import ConfigError, dataclass_from
+from olsd_ros.refine.model import RefineHead
+
+Shape3 = tuple[int, int, int]
+
+
+@dataclass(frozen=True)
+class RefineConfig:
+    """`grid` (X, Y, Z) and `num_classes` of the spec; `embed` features per (class, tri-state) of a voxel;
+    `squeeze` BEV channels after the 1x1 conv; `channels` per 2D U-Net level; `head_channels` features per voxel;
+    `reach` how far (voxels in x, y) from the completion's surfaces the head classifies; `prior` the initial
+    logit of the input class."""
+
+    grid: Shape3 = (256, 256, 32)
+    num_classes: int = 20
+    embed: int = 4
+    squeeze: int = 32
+    channels: tuple[int, ...] = (16, 32, 48)
+    groups: int = 8
+    head_channels: int = 4
+    reach: int = 2
+    prior: float = 4.0
+
+    def __post_init__(self) -> None:
+        factor = 2 ** (len(self.channels) - 1)
+        if not self.channels or any(g % factor for g in self.grid[:2]):
+            raise ConfigError(f"refine model: {len(self.channels)} levels need X, Y of {self.grid} divisible "
+                              f"by {factor}")
+        if min(self.embed, self.squeeze, self.head_channels) < 1 or self.num_classes < 2 or self.reach < 0:
+            raise ConfigError("refine model: embed, squeeze and head_channels must be >= 1, num_classes >= 2, "
+                              "reach >= 0")
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> RefineConfig:
+        """From a YAML mapping (lists for tuples); ConfigError on unknown keys or values of the wrong type."""
+        return dataclass_from(cls, values, "refine model")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        for key in ("grid", "channels"):
+            d[key] = list(d[key])
+        return d
+
+    def build(self) -> RefineHead:
+        return RefineHead(self.grid[2], self.num_classes, self.embed, self.squeeze, self.channels, self.groups,
+                          self.head_channels, self.reach, self.prior)

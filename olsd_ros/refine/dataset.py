@@ -1,0 +1,49 @@
+"""(completion, visibility, target) items of a refinement cache (cache.py), as the refinement head trains.
+
+Items are indexed by virtual index (olsd_ros.train.sampler); v seeds a random mirror in y and, with `crop`
+(cx, cy), a random crop in x, y (the head is fully convolutional: crops train it cheaper).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.utils.data import Dataset
+
+from olsd_ros.refine.cache import RefineCacheError, frame_file, read_index
+
+Item = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
+
+
+class RefinePairs(Dataset):
+    """Cached frames of `sequences`; items uint8 [X, Y, Z] (or [cx, cy, Z] cropped) completion, visibility,
+    target."""
+
+    def __init__(self, cache: str | Path, sequences: list[str], upstream: dict[str, str], augment: bool = True,
+                 seed: int = 0, crop: tuple[int, int] | None = None) -> None:
+        if read_index(cache)["upstream"] != upstream:
+            raise RefineCacheError(f"{cache}: made from other models than the config's data.model; rebuild it")
+        self.files = sorted(p for s in sequences for p in frame_file(cache, s, 0).parent.glob("*.npz"))
+        if not self.files:
+            raise RefineCacheError(f"{cache}: no cached frames of sequences {sequences}")
+        self.augment, self.seed, self.crop = augment, seed, crop
+
+    def __len__(self) -> int:
+        return len(self.files)
+
+    def load(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        with np.load(self.files[i]) as z:
+            return z["completion"], z["visibility"], z["target"]
+
+    def __getitem__(self, v: int) -> Item:
+        arrays = self.load(v % len(self.files))
+        rng = np.random.default_rng((self.seed, v))
+        if self.augment and rng.random() < 0.5:
+            arrays = tuple(a[:, ::-1] for a in arrays)
+        if self.crop is not None:
+            (cx, cy), (x, y, _) = self.crop, arrays[0].shape
+            x0, y0 = int(rng.integers(0, x - cx + 1)), int(rng.integers(0, y - cy + 1))
+            arrays = tuple(a[x0:x0 + cx, y0:y0 + cy] for a in arrays)
+        return tuple(torch.from_numpy(np.ascontiguousarray(a)) for a in arrays)  # type: ignore[return-value]

@@ -1,0 +1,107 @@
+"""The observation-aware refinement head (issue 11 item 6): a light network after the VAE decoder that sees the
+scan's fine evidence next to the decoded completion and re-labels the voxels near its surfaces.
+
+Per voxel it reads one learned embedding of (the completion's class, the scan's fine tri-state); the embeddings
+are folded into a bird's-eye view (height x features as channels), squeezed by a 1x1 conv, passed through a
+small 2D U-Net (olsd_ros.lmscnet.model) and lifted back to `head_channels` features per voxel by a 1x1 conv.
+A linear classifier gives the logits, plus a learned table of the input class (`prior` x identity at start), so
+an untrained head returns the completion and training learns the corrections: the unobserved voxels of a partly
+seen patch, the patches the decoder invented. Only the candidate voxels are classified: not carved free (carved
+ones are emptied by the observation law anyway) and within `reach` voxels (x, y; one in z) of an occupied voxel
+of the completion; the others keep the completion's value, which keeps dense [C, X, Y, Z] tensors out of memory.
+
+completion uint8 [B, X, Y, Z] learning ids (IGNORE allowed), visibility uint8 [B, X, Y, Z] {UNKNOWN, FREE,
+OCCUPIED}.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from olsd_ros.grid.carving import FREE, OCCUPIED
+from olsd_ros.lmscnet.model import BEVUNet
+from olsd_ros.taxonomy import IGNORE
+
+VISIBILITY_STATES = 3
+
+
+class RefineHead(nn.Module):
+    """See the module doc. X, Y divisible by 2^(len(channels) - 1)."""
+
+    def __init__(self, height: int, num_classes: int, embed: int = 4, squeeze: int = 32,
+                 channels: Sequence[int] = (16, 32, 48), groups: int = 8, head_channels: int = 4,
+                 reach: int = 2, prior: float = 4.0) -> None:
+        super().__init__()
+        self.height, self.num_classes, self.reach, self.features = height, num_classes, reach, head_channels
+        self.factor = 2 ** (len(channels) - 1)
+        self.embed = nn.Embedding((num_classes + 1) * VISIBILITY_STATES, embed)  # class row num_classes: IGNORE
+        self.squeeze = nn.Linear(height * embed, squeeze)  # a 1x1 conv over the BEV, on columns [.., Z * E]
+        self.unet = BEVUNet(squeeze, channels, groups)
+        self.lift = nn.Linear(channels[0], height * head_channels)  # a 1x1 conv; outputs ordered (z, feature)
+        self.classifier = nn.Linear(head_channels, num_classes)
+        self.class_prior = nn.Embedding(num_classes + 1, num_classes)
+        with torch.no_grad():
+            self.class_prior.weight.zero_()
+            self.class_prior.weight[:num_classes].fill_diagonal_(prior)
+
+    def check(self, completion: torch.Tensor, visibility: torch.Tensor) -> None:
+        """ValueError unless both are [B, X, Y, height] with X, Y divisible by the U-Net's factor."""
+        shape = tuple(completion.shape)
+        if (completion.dim() != 4 or shape != tuple(visibility.shape) or shape[3] != self.height
+                or any(s % self.factor for s in shape[1:3])):
+            raise ValueError(f"refine head needs completion and visibility [B, X, Y, {self.height}] with X, Y "
+                             f"divisible by {self.factor}, got {shape} and {tuple(visibility.shape)}")
+
+    def classes(self, completion: torch.Tensor) -> torch.Tensor:
+        """int32 [B, X, Y, Z]: learning ids with IGNORE mapped to row num_classes."""
+        ids = completion.to(torch.int32)
+        return torch.where(ids == IGNORE, self.num_classes, ids.clamp_max(self.num_classes - 1))
+
+    def candidates(self, completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+        """bool [B, X, Y, Z]: the voxels the head classifies (module doc)."""
+        near = (completion != 0) | (visibility == OCCUPIED)
+        for axis, r in ((1, self.reach), (2, self.reach), (3, 1)):
+            near = dilate(near, axis, r)
+        return near & (visibility != FREE)
+
+    def voxel_features(self, ids: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+        """float [B, X, Y, Z, head_channels]: the per-voxel features the classifier reads."""
+        x = self.embed(ids * VISIBILITY_STATES + visibility.to(torch.int32).clamp_max(VISIBILITY_STATES - 1))
+        b, nx, ny, nz, e = x.shape
+        bev = self.squeeze(x.reshape(b, nx, ny, nz * e)).permute(0, 3, 1, 2)  # [B, squeeze, X, Y]
+        h = self.lift(self.unet(bev).permute(0, 2, 3, 1))  # [B, X, Y, Z * F]
+        return F.relu(h).reshape(b, nx, ny, nz, self.features)
+
+    def voxel_logits(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
+        """Class logits [M, C] at the True voxels of bool voxels [B, X, Y, Z], the input-class prior included."""
+        self.check(completion, visibility)
+        ids = self.classes(completion)
+        return self.classifier(self.voxel_features(ids, visibility)[voxels]) + self.class_prior(ids[voxels])
+
+    @torch.no_grad()
+    def refine(self, completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+        """uint8 [B, X, Y, Z]: the argmax class at the candidate voxels, the completion elsewhere (carved voxels
+        empty)."""
+        voxels = self.candidates(completion, visibility)
+        out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
+        out[voxels] = self.voxel_logits(completion, visibility, voxels).argmax(1).to(torch.uint8)
+        return out
+
+
+def dilate(mask: torch.Tensor, axis: int, r: int) -> torch.Tensor:
+    """bool mask grown by r voxels both ways along `axis` (OR of shifted copies)."""
+    out, n = mask.clone(), mask.shape[axis]
+    for s in range(1, min(r, n - 1) + 1):
+        out.narrow(axis, s, n - s).logical_or_(mask.narrow(axis, 0, n - s))
+        out.narrow(axis, 0, n - s).logical_or_(mask.narrow(axis, s, n - s))
+    return out
+
+
+def observed(grid: torch.Tensor, completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+    """grid uint8 [B, X, Y, Z] with the observation applied: a hit voxel the head emptied keeps the completion's
+    class; carved voxels are already empty (the head never labels them)."""
+    return torch.where((visibility == OCCUPIED) & (grid == 0), completion, grid)

@@ -1,0 +1,58 @@
+"""Loading a trained refinement head (`refine/` of a model dir) and applying it to the pipeline's grids."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from olsd_ros.checkpoint import CheckpointError, describes_weights, load_model, read_config
+from olsd_ros.config import resolve_device
+from olsd_ros.refine.config import RefineConfig
+from olsd_ros.refine.model import RefineHead, observed
+
+STAGE = "refine"
+UPSTREAM_STAGES = ("vae", "structure", "latent", "segment")
+
+
+def upstream_checksums(model_dir: str | Path) -> dict[str, str]:
+    """stage -> weights sha256 of the pipeline stages of `model_dir` a completion depends on."""
+    model_dir = Path(model_dir)
+    return {s: str(read_config(model_dir / s)["weights"]["sha256"])
+            for s in UPSTREAM_STAGES if (model_dir / s / "config.yaml").is_file()}
+
+
+class Refiner:
+    """A trained head of one spec; `upstream`: stage -> sha256 of the models whose completions it was trained on."""
+
+    def __init__(self, head: RefineHead, upstream: dict[str, str], device: torch.device) -> None:
+        self.head, self.upstream, self.device = head.to(device).eval().requires_grad_(False), upstream, device
+
+    @classmethod
+    def from_pretrained(cls, model_dir: str | Path, device: torch.device | str = "cpu",
+                        spec: str | None = None) -> Refiner:
+        """Load `model_dir/refine`; CheckpointError when it does not fit or was trained on the completions of
+        other stage models than those of `model_dir`."""
+        stage_dir = Path(model_dir) / STAGE
+        meta, state = load_model(stage_dir, STAGE, spec)
+        with describes_weights(stage_dir):
+            model = {k: v for k, v in meta["model"].items() if k not in ("upstream", "class_weights")}
+            head = RefineConfig.from_dict(model).build()
+            head.load_state_dict(state)
+        upstream, present = dict(meta["model"].get("upstream", {})), upstream_checksums(model_dir)
+        changed = sorted(s for s in set(upstream) | set(present) if upstream.get(s) != present.get(s))
+        if changed:
+            raise CheckpointError(f"{stage_dir}: trained on the completions of other {', '.join(changed)} weights "
+                                  f"than {model_dir} holds; retrain it (`olsd train refine --config ...` with "
+                                  f"data.model {model_dir}) or remove {stage_dir}")
+        return cls(head, upstream, resolve_device(device) if isinstance(device, str) else device)
+
+    @torch.no_grad()
+    def apply(self, grids: torch.Tensor, visibility: np.ndarray) -> torch.Tensor:
+        """Refined uint8 [S, X, Y, Z] of grids uint8 [S, X, Y, Z] (observation applied) given the scan's fine
+        tri-state uint8 [X, Y, Z]: carved voxels empty, hit voxels occupied."""
+        v = torch.from_numpy(np.ascontiguousarray(visibility)).to(grids.device)[None].expand_as(grids)
+        g = grids.to(self.device)
+        out = observed(self.head.refine(g, v.to(self.device)), g, v.to(self.device))
+        return out.to(grids.device)

@@ -1,0 +1,119 @@
+"""The refinement head's training task for the shared Trainer (`olsd train refine --config ...`).
+
+Data: the refinement cache (cache.py) of the pipeline in `data.model`, built (or resumed) first from the scans
+of `root` / `val_root`. Loss: cross-entropy at the head's candidate voxels (near the completion's surfaces, not
+carved) whose target is scored, with LMSCNet's class weights 1 / ln(count + e) over those voxels of the
+training frames. Evaluation: the official completion IoU / mIoU of the refined grids
+with the observation applied (hits occupied, carved voxels empty) on whole validation scenes, and the same of
+the input completions (`input_*`) for comparison.
+Config `data`: model, root, train_sequences, val_sequences, cache, val_cache, optional val_root (default: root),
+augment, crop ([cx, cy], multiples of the U-Net's downsampling); `model`: RefineConfig keys (grid and
+num_classes come from the spec).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+from torch.utils.data import Dataset
+
+from olsd_ros.config import ConfigError, checked, resolve_device
+from olsd_ros.eval.metrics import SSCConfusion
+from olsd_ros.refine.cache import build_refine_cache
+from olsd_ros.refine.config import RefineConfig
+from olsd_ros.refine.dataset import Item, RefinePairs
+from olsd_ros.refine.model import RefineHead, observed
+from olsd_ros.refine.pretrained import upstream_checksums
+from olsd_ros.spec import get_spec
+from olsd_ros.taxonomy import IGNORE
+from olsd_ros.train.config import TrainConfig, sequence_names
+
+DATA_KEYS = ("model", "root", "val_root", "train_sequences", "val_sequences", "cache", "val_cache", "augment", "crop")
+Batch = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
+
+
+def trained_voxels(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor,
+                   target: torch.Tensor) -> torch.Tensor:
+    """bool [B, X, Y, Z]: the head's candidate voxels whose target is scored."""
+    return model.candidates(completion, visibility) & (target != IGNORE)
+
+
+def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor, target: torch.Tensor,
+                weights: torch.Tensor | None = None) -> torch.Tensor:
+    """Weighted CE of the head's logits against target at trained_voxels (uint8 [B, X, Y, Z] each)."""
+    voxels = trained_voxels(model, completion, visibility, target)
+    logits = model.voxel_logits(completion, visibility, voxels)
+    return F.cross_entropy(logits, target[voxels].long(), weight=weights)
+
+
+class RefineTask:
+    """Trainer task of stage `refine` (see olsd_ros.train.trainer.Task)."""
+
+    def __init__(self, cfg: TrainConfig) -> None:
+        self.cfg, self.spec = cfg, get_spec(cfg.spec)
+        data = checked(dict(cfg.data), DATA_KEYS, "refine data")
+        missing = [k for k in ("model", "root", "cache", "val_cache") if k not in data]
+        if missing:
+            raise ConfigError(f"refine data: missing {missing} (the pipeline model dir, the scans and the caches)")
+        self.config = RefineConfig.from_dict({"grid": list(self.spec.grid), "num_classes": self.spec.num_classes,
+                                              **dict(cfg.model)})
+        crop = data.get("crop")
+        factor = 2 ** (len(self.config.channels) - 1)
+        if crop is not None and (len(crop) != 2 or any(int(c) % factor for c in crop)):
+            raise ConfigError(f"refine data: crop {crop} must be [cx, cy], multiples of {factor} voxels")
+        train_seqs = sequence_names(data.get("train_sequences"), "train_sequences")
+        val_seqs = sequence_names(data.get("val_sequences"), "val_sequences")
+        device = resolve_device(cfg.device)
+        build_refine_cache(data["model"], data["root"], train_seqs, data["cache"], device, cfg.seed)
+        build_refine_cache(data["model"], data.get("val_root", data["root"]), val_seqs, data["val_cache"], device,
+                           cfg.seed)
+        self.upstream = upstream_checksums(data["model"])
+        self.train_set = RefinePairs(data["cache"], train_seqs, self.upstream, bool(data.get("augment", True)),
+                                     cfg.seed, None if crop is None else (int(crop[0]), int(crop[1])))
+        self.val_set = RefinePairs(data["val_cache"], val_seqs, self.upstream, augment=False, seed=cfg.seed)
+        self.weights = self._class_weights(self.config.build())
+
+    def _class_weights(self, model: RefineHead) -> torch.Tensor:
+        counts = np.zeros(self.spec.num_classes, dtype=np.float64)
+        for i in range(len(self.train_set)):
+            completion, visibility, target = (torch.from_numpy(a)[None] for a in self.train_set.load(i))
+            t = target[trained_voxels(model, completion, visibility, target)].long()
+            counts += np.bincount(t.numpy(), minlength=self.spec.num_classes)[: self.spec.num_classes]
+        return torch.tensor(1.0 / np.log(counts + math.e), dtype=torch.float32)
+
+    def build_model(self) -> nn.Module:
+        return self.config.build()
+
+    def datasets(self) -> tuple[Dataset, Dataset]:
+        return self.train_set, self.val_set
+
+    def collate(self, items: list[Item]) -> Batch:
+        """-> completion, visibility, target uint8 [B, X, Y, Z]."""
+        return tuple(torch.stack(t) for t in zip(*items, strict=True))  # type: ignore[return-value]
+
+    def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
+        completion, visibility, target = (t.to(device) for t in batch)
+        loss = refine_loss(model, completion, visibility, target, self.weights.to(device))
+        return loss, {"ce": loss.item()}
+
+    def evaluate(self, model: nn.Module, batches: Iterator[Batch], device: torch.device) -> dict[str, float]:
+        """The official scores of the refined and of the input grids (observation applied) over the batches."""
+        refined, given = SSCConfusion(self.spec.num_classes), SSCConfusion(self.spec.num_classes)
+        for completion, visibility, target in batches:
+            c, v = completion.to(device), visibility.to(device)
+            grid = observed(model.refine(c, v), c, v)
+            refined.add(grid.cpu().numpy(), target.numpy())
+            given.add(completion.numpy(), target.numpy())
+        keys = ("iou_completion", "miou", "precision", "recall")
+        a, b = refined.scores(), given.scores()
+        return {**{k: a[k] for k in keys}, **{f"input_{k}": b[k] for k in keys[:2]}}
+
+    def model_config(self) -> dict[str, Any]:
+        return {**self.config.to_dict(), "upstream": self.upstream,
+                "class_weights": [round(float(w), 5) for w in self.weights]}

@@ -1,0 +1,150 @@
+"""The refinement head: an untrained head returns the completion, the loss reads only voxels the scan did not
+carve, a short run learns a systematic correction, the head never breaks the observation law in the pipeline,
+and a head trained on other upstream models (or its cache) is refused with a message saying what to do."""
+
+import shutil
+
+import numpy as np
+import pytest
+import torch
+import yaml
+
+from olsd_ros.checkpoint import CheckpointError
+from olsd_ros.grid.carving import FREE, OCCUPIED, UNKNOWN
+from olsd_ros.options import SamplingOptions
+from olsd_ros.pipeline import CompletionPipeline
+from olsd_ros.refine.cache import RefineCacheError, build_refine_cache
+from olsd_ros.refine.model import RefineHead, observed
+from olsd_ros.refine.task import refine_loss
+from olsd_ros.taxonomy import IGNORE
+
+SHAPE = (1, 16, 16, 8)
+
+
+def random_inputs(seed: int) -> tuple[torch.Tensor, torch.Tensor]:
+    g = torch.Generator().manual_seed(seed)
+    completion = torch.randint(0, 20, SHAPE, generator=g).to(torch.uint8)
+    visibility = torch.randint(0, 3, SHAPE, generator=g).to(torch.uint8)
+    return completion, visibility
+
+
+def test_candidates_are_the_uncarved_voxels_near_the_surfaces():
+    head = RefineHead(8, 20, channels=(4, 8), groups=4, reach=2)
+    completion = torch.zeros(SHAPE, dtype=torch.uint8)
+    completion[0, 8, 8, 4] = 13
+    visibility = torch.full(SHAPE, UNKNOWN, dtype=torch.uint8)
+    visibility[0, 8, 9, 4] = FREE
+    expected = torch.zeros(SHAPE, dtype=torch.bool)
+    expected[0, 6:11, 6:11, 3:6] = True
+    expected[0, 8, 9, 4] = False
+    assert torch.equal(head.candidates(completion, visibility), expected)
+
+
+def test_untrained_head_keeps_the_completion():
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4)
+    completion, visibility = random_inputs(1)
+    out = head.refine(completion, visibility)
+    carved = visibility == FREE
+    assert (out[carved] == 0).all()
+    assert torch.equal(out[~carved], completion[~carved])
+
+
+def test_ignore_input_is_occupied_but_carries_no_prior():
+    head = RefineHead(8, 20, channels=(4, 8), groups=4)
+    completion = torch.full(SHAPE, IGNORE, dtype=torch.uint8)
+    visibility = torch.full(SHAPE, UNKNOWN, dtype=torch.uint8)
+    logits = head.voxel_logits(completion, visibility, visibility == UNKNOWN)
+    plain = head.classifier(head.voxel_features(head.classes(completion), visibility)[visibility == UNKNOWN])
+    assert torch.allclose(logits, plain)
+
+
+def test_loss_reads_only_uncarved_scored_voxels():
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4)
+    completion, visibility = random_inputs(2)
+    target = torch.randint(0, 20, SHAPE, generator=torch.Generator().manual_seed(3)).to(torch.uint8)
+    target[0, 0, 0, 0] = IGNORE
+    base = refine_loss(head, completion, visibility, target)
+    changed = target.clone()
+    changed[visibility == FREE] = (changed[visibility == FREE] + 1) % 20
+    changed[0, 0, 0, 0] = IGNORE
+    assert torch.allclose(refine_loss(head, completion, visibility, changed), base)
+    idx = tuple(torch.nonzero((visibility != FREE) & (target != IGNORE))[0])
+    changed[idx] = (int(changed[idx]) + 1) % 20
+    assert not torch.allclose(refine_loss(head, completion, visibility, changed), base)
+
+
+def test_a_short_run_learns_a_systematic_correction():
+    """The completion calls every unobserved car voxel (class 1) 'road' (9); the head learns to undo it."""
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(8, 16), groups=4)
+    opt = torch.optim.Adam(head.parameters(), lr=0.02)
+    g = torch.Generator().manual_seed(0)
+
+    def batch() -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        target = torch.where(torch.rand(SHAPE, generator=g) < 0.5, 1, 13).to(torch.uint8)
+        target[..., 0] = 9
+        visibility = torch.full(SHAPE, UNKNOWN, dtype=torch.uint8)
+        completion = torch.where(target == 1, 9, target).to(torch.uint8)
+        return completion, visibility, target
+
+    def car_recall() -> float:
+        completion, visibility, target = batch()
+        out = head.refine(completion, visibility)
+        return float((out[target == 1] == 1).float().mean())
+
+    assert car_recall() == 0.0
+    for _ in range(60):
+        loss = refine_loss(head, *batch())
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert car_recall() > 0.9
+
+
+def test_observed_keeps_hits_occupied():
+    completion, visibility = random_inputs(4)
+    completion[completion == 0] = 5
+    refined = torch.zeros_like(completion)
+    out = observed(refined, completion, visibility)
+    assert (out[visibility == OCCUPIED] > 0).all()
+    assert (out[visibility != OCCUPIED] == 0).all()
+
+
+def test_pipeline_refines_within_the_observation(tiny_models, kitti_seq):
+    pipeline = CompletionPipeline.from_pretrained(tiny_models, "cpu")
+    assert pipeline.refiner is not None
+    from olsd_ros.data import semantickitti as sk
+
+    xyz = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")[:, :3]
+    c = pipeline.complete(xyz, None, SamplingOptions(1, 1))
+    assert "refine" in c.timings_ms
+    assert (c.grid[c.visibility == OCCUPIED] > 0).all()
+    assert (c.grid[(c.visibility == FREE)] == 0).all()
+    plain = pipeline.complete(xyz, None, SamplingOptions(1, 1), refine=False)
+    assert "refine" not in plain.timings_ms
+
+
+def test_head_of_other_upstream_models_is_refused(tiny_models, tmp_path):
+    models = tmp_path / "models"
+    shutil.copytree(tiny_models, models)
+    config = models / "refine" / "config.yaml"
+    meta = yaml.safe_load(config.read_text())
+    meta["model"]["upstream"]["latent"] = "0" * 64
+    config.write_text(yaml.safe_dump(meta))
+    with pytest.raises(CheckpointError, match="latent.*retrain it"):
+        CompletionPipeline.from_pretrained(models, "cpu")
+
+
+def test_cache_of_other_models_is_refused(tiny_models, tmp_path):
+    cache = tiny_models.parent / "refine_cache"
+    copy = tmp_path / "cache"
+    shutil.copytree(cache, copy)
+    index = yaml.safe_load((copy / "index.yaml").read_text())
+    index["upstream"]["structure"] = "f" * 64
+    (copy / "index.yaml").write_text(yaml.safe_dump(index))
+    with pytest.raises(RefineCacheError, match="other models"):
+        build_refine_cache(tiny_models, tiny_models.parent / "data", ["00"], copy)
+    with np.load(next(cache.glob("*/*.npz"))) as z:
+        assert z["completion"].shape == z["visibility"].shape == z["target"].shape == (256, 256, 32)
