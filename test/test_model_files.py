@@ -191,3 +191,18 @@ def test_stage_dir_accepts_the_pipeline_folder(tmp_path):
     assert stage_dir(tmp_path, "vae") == tmp_path / "vae"
     assert stage_dir(tmp_path / "vae", "vae") == tmp_path / "vae"
     assert stage_dir(tmp_path, "lmscnet") == tmp_path  # nothing there: the loader names the missing config
+
+
+def test_safetensors_whose_header_length_starts_like_a_pickle_load(tmp_path):
+    """A safetensors file starts with its header length (u64 little-endian): 0x80 in the low byte is not a pickle."""
+    from olsd_ros.checkpoint import load_model, save_model
+
+    for n in range(200):
+        state = {"w" * (n + 1): torch.ones(2)}
+        stage = save_model(tmp_path / f"s{n}", state, {"stage": "segment", "spec": "kitti", "model": {}})
+        if (stage / "model.safetensors").read_bytes()[0] == 0x80:
+            break
+    else:
+        pytest.fail("no key length gave a header length with low byte 0x80")
+    _, loaded = load_model(stage, "segment", "kitti")
+    assert torch.equal(loaded["w" * (n + 1)], torch.ones(2))

@@ -20,7 +20,7 @@ model:
   head_channels: 4                # features per voxel of the 3D head
   head_dilations: [1]             # one residual 3x3x3 conv per entry
 train:
-  steps: 1500
+  steps: 2000
   batch_size: 2
   lr: 0.0005
   weight_decay: 0.01
