@@ -287,3 +287,17 @@ def test_patch_autoencoder_overfits():
         opt.step()
     accuracy = (dec(enc(ids)).argmax(1) == ids).float().mean()
     assert accuracy > 0.95, float(accuracy)
+
+
+@pytest.mark.parametrize("patch", [(4, 4, 1), (2, 2, 1), (2, 2, 2)])
+def test_patch_decoder_inference_matrices_equal_its_convs(patch):
+    """Without gradients the decoder runs its convs as dense per-patch matrices: the same logits."""
+    torch.manual_seed(0)
+    dec = PatchDecoder(8, 20, patch)
+    z = torch.randn(11, 8)
+    with torch.no_grad():
+        fast = dec(z)
+    slow = dec(z)  # gradients on: the conv path
+    assert fast.shape == slow.shape == (11, 20, *patch)
+    assert torch.allclose(fast, slow, atol=1e-5)
+    assert not torch.allclose(fast, torch.zeros_like(fast))

@@ -88,8 +88,21 @@ class PatchEncoder(nn.Module):
         return self.mlp(h.flatten(1))
 
 
+def patch_linear(conv: nn.Conv3d, patch: Patch) -> tuple[torch.Tensor, torch.Tensor]:
+    """A 'same' conv over one patch as the dense linear map it is: weight [Cin * V, Cout * V] and bias [Cout * V]
+    (V = px * py * pz voxels, channel-major flattening), read off the conv's response to the unit inputs."""
+    volume = patch[0] * patch[1] * patch[2]
+    basis = torch.eye(conv.in_channels * volume, device=conv.weight.device, dtype=conv.weight.dtype)
+    bias = conv.bias.repeat_interleave(volume)
+    weight = conv(basis.view(-1, conv.in_channels, *patch)).flatten(1) - bias
+    return weight, bias
+
+
 class PatchDecoder(nn.Module):
-    """[P, in_c] -> logits [P, num_classes, px, py, pz]: MLP -> [P, hidden, px, py, pz] -> 'same' 3D convs."""
+    """[P, in_c] -> logits [P, num_classes, px, py, pz]: MLP -> [P, hidden, px, py, pz] -> 'same' 3D convs.
+
+    Outside training the convs run as their dense per-patch matrices (patch_linear: the same map; a patch of
+    4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is ~2x faster on CPU)."""
 
     def __init__(self, in_c: int, num_classes: int, patch: Patch, hidden: int = 32):
         super().__init__()
@@ -100,5 +113,12 @@ class PatchDecoder(nn.Module):
         self.conv2 = _conv3d(hidden, num_classes, patch)
 
     def forward(self, z: torch.Tensor) -> torch.Tensor:
-        h = F.silu(self.mlp(z)).view(z.shape[0], self.hidden, *self.patch)
-        return self.conv2(F.silu(self.conv1(h)))
+        h = F.silu(self.mlp(z))
+        if self.training or torch.is_grad_enabled():
+            h = h.view(z.shape[0], self.hidden, *self.patch)
+            return self.conv2(F.silu(self.conv1(h)))
+        for conv, act in ((self.conv1, True), (self.conv2, False)):
+            weight, bias = patch_linear(conv, self.patch)
+            h = torch.addmm(bias, h, weight)
+            h = F.silu(h) if act else h
+        return h.view(z.shape[0], -1, *self.patch)
