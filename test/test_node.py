@@ -428,9 +428,13 @@ def test_runtime_parameter_changes_are_validated(harness):
     call = harness.pipeline.calls[-1]
     assert call["structure_steps"] == 4 and call["mask_mode"] == "occupied" and call["conditioning"] == "auto"
     assert call["max_range"] == np.inf  # max_range:=0 is "no limit" all the way to the ray carving
-    assert node.set_parameters([Parameter("max_range", value=120.0), Parameter("guidance", value=2.0)])[0].successful
+    assert call["refine"] is True
+    assert all(r.successful for r in node.set_parameters([Parameter("max_range", value=120.0),
+                                                          Parameter("guidance", value=2.0),
+                                                          Parameter("refine", value=False)]))
     harness.send_until(ros_cloud(valid_cloud(), "velodyne", 301), lambda: harness.answer(301) is not None)
-    assert harness.pipeline.calls[-1]["max_range"] == 120.0 and harness.pipeline.calls[-1]["guidance"] == 2.0
+    call = harness.pipeline.calls[-1]
+    assert call["max_range"] == 120.0 and call["guidance"] == 2.0 and call["refine"] is False
 
 
 def test_reset_clears_outputs_and_counters(harness):
