@@ -30,7 +30,7 @@ def setup(tmp_path_factory, tiny_models) -> tuple[Path, Path]:
     cfg = {"seed": 0, "threads": 1, "default": "fast", "quality": "slow",
            "settings": {"fast": {"structure_steps": 1, "latent_steps": 1},
                         "slow": {"structure_steps": 2, "latent_steps": 2}},
-           "steps_sweep": [1, 3], "sweep_frames": 1,
+           "steps_sweep": [1, 3], "samples_sweep": [2], "sweep_frames": 1,
            "scenes": {"kitti": {"models": str(models), "data": str(tmp / "data"), "sequences": ["00"],
                                 "generation": {"samples": 2}}}}
     path = tmp / "bench.yaml"
@@ -49,16 +49,17 @@ def test_rows_tables_and_pictures(first_run):
     out, bench = first_run
     rows = bench["rows"]["kitti"]
     assert list(rows) == ["olsd fast", "olsd fast, blend", "olsd fast, both", "olsd fast, guidance 2",
-                          "olsd fast, both, min-seen 0.5", "olsd fast, no front end", "olsd slow",
+                          "olsd fast, both, min-seen 0.5", "olsd fast, no front end", "olsd fast, no refine head",
+                          "olsd slow",
                           "olsd fast, hits only", "scan alone", "oracle structure: olsd fast",
                           "oracle labels: olsd fast+labels",
                           "oracle labels: scan+labels", "oracle structure: olsd fast+labels",
-                          "oracle structure: scan+labels", "steps 1", "steps 3"]
+                          "oracle structure: scan+labels", "steps 1", "steps 3", "samples 2"]
     assert any("lmscnet baseline is skipped" in n for n in bench["notes"])  # no lmscnet/ in the tiny models
     for name, r in rows.items():
         assert r["exit_codes"] == [0] and not r["missing_jobs"], name
         assert r["peak_rss_mib"] > 50  # a python + numpy child at least
-        assert r["frames"] == (1 if name.startswith("steps") else 2) and r["failed"] == 0
+        assert r["frames"] == (1 if name.startswith(("steps", "samples")) else 2) and r["failed"] == 0
         assert (r["miou"] is None) == (name == "scan alone")
         job = out / "jobs" / "kitti" / J._slug(name) / "00"
         frames = [f["frame"] for f in json.loads((job / "report.json").read_text())["frames"]]
@@ -71,6 +72,9 @@ def test_rows_tables_and_pictures(first_run):
     assert rows["olsd fast"]["recall"] >= rows["scan alone"]["recall"]
     assert rows["scan alone"]["observed"]["iou"] > rows["scan alone"]["unobserved"]["iou"]
     assert "structure" in rows["oracle labels: olsd fast+labels"]["stages_ms"]
+    assert "refine" in rows["olsd fast"]["stages_ms"] and "refine" not in rows["olsd fast, no refine head"]["stages_ms"]
+    sampled = json.loads((out / "jobs" / "kitti" / "samples_2" / "00" / "report.json").read_text())
+    assert sampled["summary"]["setting"]["num_samples"] == 2
     assert "structure" not in rows["oracle structure: olsd fast+labels"]["stages_ms"]
     assert "structure" not in rows["oracle structure: olsd fast"]["stages_ms"]
     md = (out / "bench.md").read_text()

@@ -67,9 +67,10 @@ class BenchConfig:
     default: str                    # the name of the shipped default setting
     quality: str
     steps_sweep: tuple[int, ...]
-    sweep_frames: int               # GT frames per sequence in the steps sweep
+    sweep_frames: int               # GT frames per sequence in the steps and samples sweeps
     scenes: tuple[Scene, ...]
     real: RealSequence | None
+    samples_sweep: tuple[int, ...] = ()  # completions drawn per scan (the node's num_samples: uncertainty's cost)
     seed: int = 0
     threads: int = 2                # torch threads of each evaluation job (the cores of the machine)
 
@@ -127,7 +128,7 @@ def load_bench_config(path: str | Path, root: str | Path = ".") -> BenchConfig:
     real = None if real is None else _take(RealSequence, real, "real", sequence=_resolve(real.get("sequence"), root))
     rest = {k: v for k, v in raw.items() if k not in ("settings", "scenes", "real")}
     cfg = _take(BenchConfig, rest, str(path), settings=settings, scenes=scenes, real=real,
-                steps_sweep=tuple(rest.get("steps_sweep", ())))
+                steps_sweep=tuple(rest.get("steps_sweep", ())), samples_sweep=tuple(rest.get("samples_sweep", ())))
     for name in (cfg.default, cfg.quality):
         if name not in cfg.settings:
             raise BenchConfigError(f"{path}: setting {name!r} is not defined in `settings` ({sorted(cfg.settings)})")

@@ -91,8 +91,13 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
 
 
 def sweep_entries(cfg: BenchConfig, scene: Scene) -> dict[str, tuple[str, ...]]:
-    """The steps sweep: olsd (geometry only) with both stages at each DDIM step count."""
-    return {f"steps {n}": (*_olsd(scene, Setting(n, n)), "--seed", str(cfg.seed)) for n in cfg.steps_sweep}
+    """The sweeps: olsd (geometry only) with both stages at each DDIM step count, and at the default setting
+    drawing each count of samples per scan."""
+    seed = ("--seed", str(cfg.seed))
+    rows = {f"steps {n}": (*_olsd(scene, Setting(n, n)), *seed) for n in cfg.steps_sweep}
+    default = cfg.settings[cfg.default]
+    rows.update({f"samples {n}": (*_olsd(scene, default, "--num-samples", str(n)), *seed) for n in cfg.samples_sweep})
+    return rows
 
 
 def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool]) -> list[Job]:

@@ -47,6 +47,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="truth: the ground truth's coarse occupancy replaces stage 1 (olsd) or masks the prediction "
                    "(other methods): semantics given the structure, the paper's protocol")
     p.add_argument("--seed", type=int, default=0, help="sampling seed (the same for every frame)")
+    p.add_argument("--num-samples", type=int, default=1, metavar="S", help="olsd: draw S completions per scan "
+                   "(the first is scored; S > 1 costs ~S times and gives the per-voxel uncertainty the node "
+                   "publishes)")
     p.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
     p.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
     p.add_argument("--ground-truth", metavar="SEQ_DIR", help="bag input: sequence whose voxels/*.label match "
@@ -97,7 +100,8 @@ def settings(args: argparse.Namespace) -> EvalSettings:
                         use_labels=args.use_labels,
                         keep_observed=not args.no_keep_observed,
                         structure=args.structure,
-                        seed=args.seed, max_range=args.max_range, device=args.device, frames=args.frames,
+                        seed=args.seed, num_samples=args.num_samples, max_range=args.max_range, device=args.device,
+                        frames=args.frames,
                         png_every=args.png_every, resume=args.resume, overwrite=args.overwrite, source=source)
 
 

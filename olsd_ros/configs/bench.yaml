@@ -8,7 +8,8 @@ settings:
   default: {structure_steps: 0, latent_steps: 0}    # each model dir's defaults.yaml (kitti 1 + 1, indoor 3 + 3)
   quality: {structure_steps: 20, latent_steps: 20}
 steps_sweep: [1, 2, 3, 5, 10, 20]   # DDIM steps of both stages (1: the one-step x0 estimate)
-sweep_frames: 2                # GT frames per held-out sequence in the sweep
+samples_sweep: [1, 4]          # completions per scan at the default setting (the node's num_samples, uncertainty)
+sweep_frames: 2                # GT frames per held-out sequence in the sweeps
 scenes:
   kitti:
     models: models/kitti

@@ -46,7 +46,7 @@ def setting_of(s: EvalSettings) -> dict[str, Any]:
         "segment": s.segment if olsd else None, "refine": s.refine if olsd else None,
         "min_seen": s.min_seen if olsd else None,
         "structure": s.structure,
-        "seed": s.seed if olsd else None,
+        "seed": s.seed if olsd else None, "num_samples": s.num_samples if olsd else None,
         "device": s.device if learned else None, "use_labels": s.use_labels, "semantic": s.semantic,
         "max_range": s.max_range, "frames": s.frames,
         **{k: v for k, v in asdict(s.source).items() if k != "max_range"},

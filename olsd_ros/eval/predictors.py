@@ -64,7 +64,7 @@ class OlsdPredictor:
 
     def predict(self, xyz: np.ndarray, labels: np.ndarray | None, structure: np.ndarray | None = None) -> Prediction:
         s = self.s
-        opts = SamplingOptions(s.structure_steps, s.latent_steps, s.mask_mode, seed=s.seed,
+        opts = SamplingOptions(s.structure_steps, s.latent_steps, s.mask_mode, seed=s.seed, num_samples=s.num_samples,
                                conditioning=s.conditioning, guidance=s.guidance, min_seen=s.min_seen)
         c = self.pipeline.complete(xyz, labels, opts, max_range=s.max_range, keep_observed=s.keep_observed,
                                    structure=structure, segment=s.segment, refine=s.refine)

@@ -29,6 +29,7 @@ class EvalSettings:
     keep_observed: bool = True
     structure: str = "predicted"
     seed: int = 0
+    num_samples: int = 1
     max_range: float = 80.0
     device: str = "auto"
     frames: int | None = None
