@@ -25,6 +25,7 @@ model:
   head_channels: 4                # features per voxel
   reach: 2                        # classify voxels within 2 voxels (x, y; 1 in z) of the completion's surfaces
   prior: 4.0                      # initial logit of the input class (an untrained head keeps the completion)
+  threshold: 0.5                  # occupied where the non-empty classes hold more than this probability
 train:
   steps: 3000
   batch_size: 2

@@ -16,7 +16,8 @@ class RefineConfig:
     """`grid` (X, Y, Z) and `num_classes` of the spec; `embed` features per (class, tri-state) of a voxel;
     `squeeze` BEV channels after the 1x1 conv; `channels` per 2D U-Net level; `head_channels` features per voxel;
     `reach` how far (voxels in x, y) from the completion's surfaces the head classifies; `prior` the initial
-    logit of the input class."""
+    logit of the input class; `threshold` the share of probability the non-empty classes need for a voxel to be
+    occupied."""
 
     grid: Shape3 = (256, 256, 32)
     num_classes: int = 20
@@ -27,12 +28,15 @@ class RefineConfig:
     head_channels: int = 4
     reach: int = 2
     prior: float = 4.0
+    threshold: float = 0.5
 
     def __post_init__(self) -> None:
         factor = 2 ** (len(self.channels) - 1)
         if not self.channels or any(g % factor for g in self.grid[:2]):
             raise ConfigError(f"refine model: {len(self.channels)} levels need X, Y of {self.grid} divisible "
                               f"by {factor}")
+        if not 0.0 < self.threshold < 1.0:
+            raise ConfigError(f"refine model: threshold must lie in (0, 1), got {self.threshold}")
         if min(self.embed, self.squeeze, self.head_channels) < 1 or self.num_classes < 2 or self.reach < 0:
             raise ConfigError("refine model: embed, squeeze and head_channels must be >= 1, num_classes >= 2, "
                               "reach >= 0")
@@ -50,4 +54,4 @@ class RefineConfig:
 
     def build(self) -> RefineHead:
         return RefineHead(self.grid[2], self.num_classes, self.embed, self.squeeze, self.channels, self.groups,
-                          self.head_channels, self.reach, self.prior)
+                          self.head_channels, self.reach, self.prior, self.threshold)
