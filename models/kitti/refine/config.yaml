@@ -1,0 +1,115 @@
+stage: refine
+spec: kitti
+model:
+  grid:
+  - 256
+  - 256
+  - 32
+  num_classes: 20
+  embed: 4
+  squeeze: 32
+  channels:
+  - 16
+  - 32
+  - 48
+  groups: 8
+  head_channels: 4
+  reach: 2
+  prior: 4.0
+  threshold: 0.5
+  upstream:
+    vae: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
+    structure: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
+    latent: a91d98d76bea6ce75338eb61a501e6bd8d54ba2ce4c0b489625e8803c9d294ad
+    segment: 2be0d0e4818f6042f5b31792e1541e4ea371c3d0c800ec805b62c06ec8917a35
+  class_weights:
+  - 0.05909
+  - 0.07163
+  - 0.10407
+  - 1.0
+  - 0.08866
+  - 1.0
+  - 0.09807
+  - 0.10414
+  - 1.0
+  - 0.06633
+  - 0.07367
+  - 0.06826
+  - 0.08662
+  - 0.07195
+  - 0.07834
+  - 0.06791
+  - 0.08019
+  - 0.06727
+  - 0.08793
+  - 0.10831
+provenance:
+  steps: 6000
+  seed: 0
+  wall_time_s: 2534.7
+  world_size: 1
+  device: cpu
+  data:
+    model: models/kitti
+    root: data/synth_kitti_more
+    train_sequences:
+    - '30'
+    - '31'
+    - '32'
+    - '33'
+    - '34'
+    - '35'
+    - '36'
+    - '37'
+    - '38'
+    - '39'
+    - '40'
+    - '41'
+    - '42'
+    - '43'
+    - '44'
+    - '45'
+    - '46'
+    - '47'
+    - '48'
+    - '49'
+    - '50'
+    - '51'
+    - '52'
+    - '53'
+    - '54'
+    - '55'
+    - '56'
+    - '57'
+    val_sequences:
+    - '58'
+    - '59'
+    cache: runs/refine_cache_kitti_more
+    val_cache: runs/refine_cache_kitti_more
+    augment: true
+    crop:
+    - 128
+    - 128
+  train:
+    steps: 6000
+    batch_size: 2
+    lr: 0.002
+    weight_decay: 0.01
+    betas:
+    - 0.9
+    - 0.99
+    warmup_steps: 50
+    grad_clip: 1.0
+    ema_decay: 0.99
+    num_workers: 0
+    eval_every: 250
+    ckpt_every: 100
+    log_every: 20
+    eval_batches: 5
+  git_revision: unknown
+  torch: 2.13.0+cpu
+  date: '2026-12-17T20:15:41Z'
+format_version: 1
+weights:
+  file: model.safetensors
+  sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
