@@ -16,7 +16,7 @@ from olsd_ros.spec import KITTI
 from olsd_ros.structure.condition import coarse_state_of_scan
 
 KITTI_MODELS = Path(__file__).resolve().parents[1] / "models" / "kitti"
-STAGES = {"voxelize", "carve", "structure", "graph", "latent", "decode", "observe", "total"}
+STAGES = {"voxelize", "carve", "structure", "graph", "latent", "decode", "observe", "total", "refine"}
 
 
 @pytest.fixture(scope="module")

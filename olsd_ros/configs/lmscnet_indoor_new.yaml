@@ -19,7 +19,7 @@ model:
   head_channels: 4
   head_dilations: [1, 2]
 train:
-  steps: 1000
+  steps: 600
   batch_size: 2
   lr: 0.002
   weight_decay: 0.01
