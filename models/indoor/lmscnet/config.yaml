@@ -17,41 +17,47 @@ model:
   - 1
   - 2
   class_weights:
-  - 0.05842
-  - 0.08441
-  - 0.07331
+  - 0.05675
+  - 0.07884
+  - 0.07251
   - 1.0
-  - 0.08952
-  - 0.09326
-  - 0.10396
-  - 0.10303
-  - 0.08476
-  - 0.08693
-  - 0.0934
-  - 0.08481
-  - 0.09074
+  - 0.08785
+  - 0.09583
+  - 0.08773
+  - 0.09319
+  - 0.08381
+  - 0.08605
+  - 0.0877
+  - 0.08685
+  - 0.08994
 provenance:
   steps: 600
-  seed: 0
-  wall_time_s: 1659.7
+  seed: 1
+  wall_time_s: 1580.0
   world_size: 1
   device: cpu
   data:
-    root: data/synth_indoor_train
+    root: data/synth_indoor_more
     train_sequences:
-    - '00'
-    - '01'
-    - '02'
-    - '03'
-    - '04'
-    - '05'
-    - '06'
-    - '07'
-    - 08
-    - 09
-    - '10'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
     val_sequences:
-    - '11'
+    - '28'
+    - '29'
     augment: true
   train:
     steps: 600
@@ -69,10 +75,33 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 5
-  git_revision: b662350a7f76515fae0e6d1fb4d4b22cd83c2270-dirty
+  git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-14T03:44:36Z'
+  date: '2026-12-17T20:47:21Z'
+  init_from:
+    dir: models/indoor/lmscnet
+    sha256: 9fe2b90e95f44f3d3f695fd90ded2de72b78196508546a6ceb11e550a55043d3
+    steps: 600
+    wall_time_s: 1659.7
+    data:
+      root: data/synth_indoor_train
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      - '05'
+      - '06'
+      - '07'
+      - 08
+      - 09
+      - '10'
+      val_sequences:
+      - '11'
+      augment: true
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 9fe2b90e95f44f3d3f695fd90ded2de72b78196508546a6ceb11e550a55043d3
+  sha256: ebc78251e397c9cebcb49f5234d5456c42abcfeedf4912148fe09143b6e6a782
