@@ -16,6 +16,7 @@ OCCUPIED}.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import torch
@@ -91,9 +92,11 @@ class RefineHead(nn.Module):
         each class alone): +0.8 IoU on the validation frames of the first kitti head."""
         voxels = self.candidates(completion, visibility)
         out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
-        probs = self.voxel_logits(completion, visibility, voxels).softmax(1)
-        occupied = probs[:, 0] < 1.0 - self.threshold
-        out[voxels] = torch.where(occupied, probs[:, 1:].argmax(1) + 1, 0).to(torch.uint8)
+        logits = self.voxel_logits(completion, visibility, voxels)
+        rest = logits[:, 1:]
+        # p(empty) < 1 - threshold  <=>  logit(empty) - logsumexp(the others) < log((1 - threshold) / threshold)
+        occupied = logits[:, 0] - torch.logsumexp(rest, 1) < math.log((1.0 - self.threshold) / self.threshold)
+        out[voxels] = torch.where(occupied, rest.argmax(1) + 1, 0).to(torch.uint8)
         return out
 
 
