@@ -224,12 +224,6 @@ class CompletionPipeline:
         with timer("decode"), torch.no_grad():
             return self._decode(graphs, z)
 
-    def _fine_cells(self, split: torch.Tensor) -> torch.Tensor:
-        """bool [S, X, Y, Z]: the voxels of the coarse cells set in split [S, cx, cy, cz]."""
-        fx, fy, fz = self.spec.coarse_factor
-        cells = split.to(self.device)
-        return cells.repeat_interleave(fx, 1).repeat_interleave(fy, 2).repeat_interleave(fz, 3)
-
     def _finish(self, grids: torch.Tensor, split: torch.Tensor, observed: np.ndarray, timer: _Timer,
                 notes: list[str], t0: float) -> Completion:
         uncertainty = None
@@ -325,7 +319,8 @@ class CompletionPipeline:
                 with timer("refine"):
                     grids = self.refiner.apply(grids, fine)
                     if structure is not None:  # a given structure bounds the output (the hits aside)
-                        grids = grids * self._fine_cells(split).to(grids.dtype)
+                        inside = torch.from_numpy(vz.cell_voxels(structure, self.spec)).to(grids.device)
+                        grids = torch.where(inside, grids, 0)
                     if structure is not None or labels is not None:  # the scan's own labels stay on its hits
                         grids = enforce_observation(grids, fine, known if labels is not None else None)
         result = self._finish(grids, split, observed, timer, notes, t0)

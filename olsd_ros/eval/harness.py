@@ -55,10 +55,7 @@ def setting_of(s: EvalSettings) -> dict[str, Any]:
 
 def within_structure(grid: np.ndarray, structure: np.ndarray, spec: SceneSpec) -> np.ndarray:
     """grid uint8 [X, Y, Z] emptied outside the occupied cells of structure bool [cx, cy, cz]."""
-    inside = structure
-    for axis, factor in enumerate(spec.coarse_factor):
-        inside = np.repeat(inside, factor, axis=axis)
-    return np.where(inside, grid, np.uint8(0))
+    return np.where(vz.cell_voxels(structure, spec), grid, np.uint8(0))
 
 
 def scored_grid(grid: np.ndarray, semantic: bool) -> np.ndarray:

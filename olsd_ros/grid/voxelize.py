@@ -134,3 +134,12 @@ def coarse_occupancy(occ: np.ndarray, spec: SceneSpec) -> np.ndarray:
     if occ.shape != spec.grid:
         raise DataFormatError(f"occupancy shape {occ.shape} does not match the {spec.name} grid {spec.grid}")
     return block_any(occ, spec.coarse_factor)
+
+
+def cell_voxels(cells: np.ndarray, spec: SceneSpec) -> np.ndarray:
+    """bool [X, Y, Z]: the voxels of the coarse cells set in cells bool [cx, cy, cz] (coarse_occupancy's inverse
+    for whole cells)."""
+    inside = np.asarray(cells, dtype=bool)
+    for axis, factor in enumerate(spec.coarse_factor):
+        inside = np.repeat(inside, factor, axis=axis)
+    return inside

@@ -54,10 +54,11 @@ def build_refine_cache(model_dir: str | Path, root: str | Path, sequences: list[
     from olsd_ros.pipeline import CompletionPipeline
 
     cache, upstream = Path(cache), upstream_checksums(model_dir)
-    if (cache / INDEX).is_file() and read_index(cache)["upstream"] != upstream:
+    index = read_index(cache) if (cache / INDEX).is_file() else {"upstream": upstream, "sequences": []}
+    if index["upstream"] != upstream:
         raise RefineCacheError(f"{cache}: made from other models than {model_dir} ({INDEX} upstream differs); "
                                "delete it or give data.cache a new folder")
-    known = read_index(cache)["sequences"] if (cache / INDEX).is_file() else []
+    known = index["sequences"]
     index = {"upstream": upstream, "model_dir": str(model_dir), "seed": seed, "sequences": sorted({*sequences, *known})}
     write_text(cache / INDEX, yaml.safe_dump(index, sort_keys=False))  # first: frames are never left unowned
     frames = [f for f in list_voxel_frames(root, sequences) if not frame_file(cache, f.sequence, f.frame).is_file()]

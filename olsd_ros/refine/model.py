@@ -65,10 +65,7 @@ class RefineHead(nn.Module):
 
     def candidates(self, completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
         """bool [B, X, Y, Z]: the voxels the head classifies (module doc)."""
-        near = (completion != 0) | (visibility == OCCUPIED)
-        for axis, r in ((1, self.reach), (2, self.reach), (3, 1)):
-            near = dilate(near, axis, r)
-        return near & (visibility != FREE)
+        return candidates(completion, visibility, self.reach)
 
     def voxel_features(self, ids: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
         """float [B, X, Y, Z, head_channels]: the per-voxel features the classifier reads."""
@@ -98,6 +95,15 @@ class RefineHead(nn.Module):
         occupied = logits[:, 0] - torch.logsumexp(rest, 1) < math.log((1.0 - self.threshold) / self.threshold)
         out[voxels] = torch.where(occupied, rest.argmax(1) + 1, 0).to(torch.uint8)
         return out
+
+
+def candidates(completion: torch.Tensor, visibility: torch.Tensor, reach: int) -> torch.Tensor:
+    """bool [B, X, Y, Z]: uncarved voxels within `reach` voxels (x, y; one in z) of an occupied voxel of the
+    completion or a hit."""
+    near = (completion != 0) | (visibility == OCCUPIED)
+    for axis, r in ((1, reach), (2, reach), (3, 1)):
+        near = dilate(near, axis, r)
+    return near & (visibility != FREE)
 
 
 def dilate(mask: torch.Tensor, axis: int, r: int) -> torch.Tensor:

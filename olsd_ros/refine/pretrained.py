@@ -52,7 +52,6 @@ class Refiner:
     def apply(self, grids: torch.Tensor, visibility: np.ndarray) -> torch.Tensor:
         """Refined uint8 [S, X, Y, Z] of grids uint8 [S, X, Y, Z] (observation applied) given the scan's fine
         tri-state uint8 [X, Y, Z]: carved voxels empty, hit voxels occupied."""
-        v = torch.from_numpy(np.ascontiguousarray(visibility)).to(grids.device)[None].expand_as(grids)
         g = grids.to(self.device)
-        out = observed(self.head.refine(g, v.to(self.device)), g, v.to(self.device))
-        return out.to(grids.device)
+        v = torch.from_numpy(np.ascontiguousarray(visibility)).to(self.device)[None].expand_as(g)
+        return observed(self.head.refine(g, v), g, v).to(grids.device)

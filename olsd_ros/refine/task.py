@@ -28,7 +28,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.refine.cache import build_refine_cache
 from olsd_ros.refine.config import RefineConfig
 from olsd_ros.refine.dataset import Item, RefinePairs
-from olsd_ros.refine.model import RefineHead, observed
+from olsd_ros.refine.model import RefineHead, candidates, observed
 from olsd_ros.refine.pretrained import upstream_checksums
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
@@ -77,13 +77,14 @@ class RefineTask:
         self.train_set = RefinePairs(data["cache"], train_seqs, self.upstream, bool(data.get("augment", True)),
                                      cfg.seed, None if crop is None else (int(crop[0]), int(crop[1])))
         self.val_set = RefinePairs(data["val_cache"], val_seqs, self.upstream, augment=False, seed=cfg.seed)
-        self.weights = self._class_weights(self.config.build())
+        self.weights = self._class_weights()
 
-    def _class_weights(self, model: RefineHead) -> torch.Tensor:
+    def _class_weights(self) -> torch.Tensor:
         counts = np.zeros(self.spec.num_classes, dtype=np.float64)
         for i in range(len(self.train_set)):
             completion, visibility, target = (torch.from_numpy(a)[None] for a in self.train_set.load(i))
-            t = target[trained_voxels(model, completion, visibility, target)].long()
+            scored = candidates(completion, visibility, self.config.reach) & (target != IGNORE)
+            t = target[scored].long()
             counts += np.bincount(t.numpy(), minlength=self.spec.num_classes)[: self.spec.num_classes]
         return torch.tensor(1.0 / np.log(counts + math.e), dtype=torch.float32)
 
