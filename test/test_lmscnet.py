@@ -90,6 +90,25 @@ def test_network_shapes_and_shape_errors():
         net(torch.zeros(1, 16, 24, 6))
 
 
+@pytest.mark.parametrize("dilations", [(), (1,), (1, 2), (2,)])
+def test_voxel_logits_equal_the_dense_logits_at_the_voxels(dilations):
+    """The sparse path (last residual conv at the requested voxels only) gives forward's logits there, at the
+    grid's borders too (zero padding) and for every batch element, in row-major order."""
+    torch.manual_seed(1)
+    net = LMSCNet(height=8, num_classes=5, channels=(4, 8), groups=2, head_channels=3, head_dilations=dilations)
+    with torch.no_grad():
+        for p in net.parameters():
+            p.add_(0.1 * torch.randn_like(p))  # biases and norms away from their init: every term matters
+    occ = torch.rand(2, 16, 12, 8) < 0.3
+    voxels = torch.rand(2, 16, 12, 8) < 0.2
+    voxels[1, 0, 0, 0] = voxels[1, -1, -1, -1] = True
+    with torch.no_grad():
+        dense = net(occ).movedim(1, -1)[voxels]
+        sparse = net.voxel_logits(occ, voxels)
+    assert sparse.shape == (int(voxels.sum()), 5)
+    torch.testing.assert_close(sparse, dense, atol=1e-5, rtol=1e-5)
+
+
 def test_loss_skips_ignored_voxels_and_weights_classes():
     g = torch.Generator().manual_seed(0)
     logits = torch.randn(2, 4, 6, 6, 3, generator=g)

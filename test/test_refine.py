@@ -55,8 +55,8 @@ def test_ignore_input_is_occupied_but_carries_no_prior():
     completion = torch.full(SHAPE, IGNORE, dtype=torch.uint8)
     visibility = torch.full(SHAPE, UNKNOWN, dtype=torch.uint8)
     logits = head.voxel_logits(completion, visibility, visibility == UNKNOWN)
-    plain = head.classifier(head.voxel_features(head.classes(completion), visibility)[visibility == UNKNOWN])
-    assert torch.allclose(logits, plain)
+    features = torch.relu(head.lifted(head.classes(completion), visibility))
+    assert torch.allclose(logits, head.classifier(features))
 
 
 def test_loss_reads_only_uncarved_scored_voxels():

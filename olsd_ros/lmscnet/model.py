@@ -89,6 +89,29 @@ class ResConv3d(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return x + self.conv(F.relu(x))
 
+    def at(self, x: torch.Tensor, rows: torch.Tensor) -> torch.Tensor:
+        """forward's output [M, F] at `rows` int64 [M] (flat indices into [B, X, Y, Z]) only: each row's 3x3x3
+        neighbourhood of ReLU(x) (zero outside the grid) gathered and multiplied by the kernel as one matrix. The
+        same values as forward(x) there (up to float summation order), at a cost that scales with M; x may be
+        any strided view (nothing dense is copied)."""
+        b, f, nx, ny, nz = x.shape
+        d = int(self.conv.dilation[0])
+        bi, rest = rows.div(nx * ny * nz, rounding_mode="floor"), rows.remainder(nx * ny * nz)
+        centre = (bi, rest.div(ny * nz, rounding_mode="floor"), rest.div(nz, rounding_mode="floor").remainder(ny),
+                  rest.remainder(nz))
+        k = torch.arange(-1, 2, device=x.device) * d
+        grid = torch.meshgrid(k, k, k, indexing="ij")  # offsets in (kx, ky, kz) order, the kernel's
+        near = [c[:, None] + o.reshape(1, -1) for c, o in zip(centre[1:], grid, strict=True)]  # 3 x [M, 27]
+        inside = torch.ones_like(near[0], dtype=torch.bool)
+        for n, size in zip(near, (nx, ny, nz), strict=True):
+            inside &= (n >= 0) & (n < size)
+        channels_last = x.movedim(1, -1)
+        patches = channels_last[(bi[:, None], *(n.clamp(0, size - 1) for n, size in zip(near, (nx, ny, nz),
+                                                                                        strict=True)))]
+        patches = (F.relu(patches) * inside[..., None]).reshape(rows.numel(), -1)  # [M, 27 * F], (kx, ky, kz, f)
+        kernel = self.conv.weight.permute(0, 2, 3, 4, 1).reshape(f, -1)  # [F, 27 * F], the same order
+        return channels_last[centre] + torch.addmm(self.conv.bias, patches, kernel.t())
+
 
 class HeightHead3d(nn.Module):
     """BEV features [B, Cin, X, Y] -> logits [B, C, X, Y, Z]: a 1x1 conv to F * Z channels, reshaped to
@@ -111,6 +134,18 @@ class HeightHead3d(nn.Module):
 
     def forward(self, bev: torch.Tensor) -> torch.Tensor:
         return self.classifier(self.voxel_features(bev)).movedim(-1, 1)
+
+    def voxel_logits(self, bev: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
+        """Logits [M, C] at the True voxels of bool voxels [B, X, Y, Z] (row-major order): forward's values there,
+        with the last residual conv evaluated at those voxels only (ResConv3d.at; the dense 3D conv over every
+        voxel dominates the cost when M is a scan's hits)."""
+        b, _, x, y = bev.shape
+        h = self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
+        if len(self.blocks) == 0:
+            return self.classifier(F.relu(h.movedim(1, -1)[voxels]))
+        if len(self.blocks) > 1:
+            h = self.blocks[:-1](h.contiguous(memory_format=torch.channels_last_3d))
+        return self.classifier(F.relu(self.blocks[-1].at(h, voxels.reshape(-1).nonzero().squeeze(1))))
 
 
 class LMSCNet(nn.Module):
@@ -135,9 +170,9 @@ class LMSCNet(nn.Module):
         return occupancy.float().permute(0, 3, 1, 2)
 
     def voxel_logits(self, occupancy: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
-        """Class logits [M, C] of the voxels where bool voxels [B, X, Y, Z] is True only (the per-voxel classifier
-        applied to those rows: the same values as forward's there, without the dense [B, C, X, Y, Z])."""
-        return self.head.classifier(self.head.voxel_features(self.unet(self._bev(occupancy)))[voxels])
+        """Class logits [M, C] of the voxels where bool voxels [B, X, Y, Z] is True only (row-major order): the
+        same values as forward's there, without the dense [B, C, X, Y, Z] nor the last 3D conv over every voxel."""
+        return self.head.voxel_logits(self.unet(self._bev(occupancy)), voxels)
 
 
 def ssc_loss(logits: torch.Tensor, target: torch.Tensor, weights: torch.Tensor | None = None,

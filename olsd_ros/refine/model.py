@@ -16,7 +16,6 @@ OCCUPIED}.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import torch
@@ -67,19 +66,22 @@ class RefineHead(nn.Module):
         """bool [B, X, Y, Z]: the voxels the head classifies (module doc)."""
         return candidates(completion, visibility, self.reach)
 
-    def voxel_features(self, ids: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
-        """float [B, X, Y, Z, head_channels]: the per-voxel features the classifier reads."""
+    def lifted(self, ids: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+        """float [B * X * Y * Z, head_channels] (row-major voxels): the per-voxel features before their ReLU."""
         x = self.embed(ids * VISIBILITY_STATES + visibility.to(torch.int32).clamp_max(VISIBILITY_STATES - 1))
         b, nx, ny, nz, e = x.shape
         bev = self.squeeze(x.reshape(b, nx, ny, nz * e)).permute(0, 3, 1, 2)  # [B, squeeze, X, Y]
-        h = self.lift(self.unet(bev).permute(0, 2, 3, 1))  # [B, X, Y, Z * F]
-        return F.relu(h).reshape(b, nx, ny, nz, self.features)
+        return self.lift(self.unet(bev).permute(0, 2, 3, 1)).reshape(-1, self.features)  # (z, feature) order
 
     def voxel_logits(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
-        """Class logits [M, C] at the True voxels of bool voxels [B, X, Y, Z], the input-class prior included."""
+        """Class logits [M, C] at the True voxels of bool voxels [B, X, Y, Z] (row-major order), the input-class
+        prior included; only those M rows are activated and classified."""
         self.check(completion, visibility)
         ids = self.classes(completion)
-        return self.classifier(self.voxel_features(ids, visibility)[voxels]) + self.class_prior(ids[voxels])
+        rows = voxels.reshape(-1).nonzero().squeeze(1)
+        prior = (self.class_prior.weight + self.classifier.bias).index_select(0, ids.reshape(-1)[rows])
+        features = F.relu(self.lifted(ids, visibility).index_select(0, rows))
+        return torch.addmm(prior, features, self.classifier.weight.t())
 
     @torch.no_grad()
     def refine(self, completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
@@ -89,11 +91,9 @@ class RefineHead(nn.Module):
         each class alone): +0.8 IoU on the validation frames of the first kitti head."""
         voxels = self.candidates(completion, visibility)
         out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
-        logits = self.voxel_logits(completion, visibility, voxels)
-        rest = logits[:, 1:]
-        # p(empty) < 1 - threshold  <=>  logit(empty) - logsumexp(the others) < log((1 - threshold) / threshold)
-        occupied = logits[:, 0] - torch.logsumexp(rest, 1) < math.log((1.0 - self.threshold) / self.threshold)
-        out[voxels] = torch.where(occupied, rest.argmax(1) + 1, 0).to(torch.uint8)
+        probs = self.voxel_logits(completion, visibility, voxels).softmax(1)
+        occupied = probs[:, 0] < 1.0 - self.threshold
+        out[voxels] = torch.where(occupied, probs[:, 1:].argmax(1) + 1, 0).to(torch.uint8)
         return out
 
 
