@@ -7,6 +7,7 @@ import shutil
 import numpy as np
 import pytest
 import torch
+import torch.nn.functional as F
 import yaml
 
 from olsd_ros.checkpoint import CheckpointError
@@ -73,6 +74,25 @@ def test_loss_reads_only_uncarved_scored_voxels():
     idx = tuple(torch.nonzero((visibility != FREE) & (target != IGNORE))[0])
     changed[idx] = (int(changed[idx]) + 1) % 20
     assert not torch.allclose(refine_loss(head, completion, visibility, changed), base)
+
+
+def test_keep_term_pulls_unscored_candidates_toward_the_completion():
+    """keep_weight adds CE toward the completion's class where the target is IGNORE: 0 leaves the loss as it
+    was; > 0 adds keep_weight x that CE."""
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4)
+    completion, visibility = random_inputs(1)
+    completion[completion == IGNORE] = 3
+    target = torch.randint(0, 20, SHAPE, generator=torch.Generator().manual_seed(3)).to(torch.uint8)
+    target[:, :, :8] = IGNORE  # half the scene unscored
+    base = refine_loss(head, completion, visibility, target)
+    assert torch.allclose(refine_loss(head, completion, visibility, target, keep_weight=0.0), base)
+    kept = refine_loss(head, completion, visibility, target, keep_weight=0.5)
+    near = head.candidates(completion, visibility)
+    unscored = near & (target == IGNORE)
+    logits = head.voxel_logits(completion, visibility, unscored)
+    expected = base + 0.5 * F.cross_entropy(logits, completion[unscored].long())
+    assert torch.allclose(kept, expected, atol=1e-6) and kept > base
 
 
 def test_a_short_run_learns_a_systematic_correction():

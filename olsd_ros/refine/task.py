@@ -3,12 +3,14 @@
 Data: the refinement cache (cache.py) of the pipeline in `data.model`, built (or resumed) first from the scans
 of `root` / `val_root`. Loss: cross-entropy at the head's candidate voxels (near the completion's surfaces, not
 carved) whose target is scored, with LMSCNet's class weights 1 / ln(count + e) over those voxels of the
-training frames. Evaluation: the official completion IoU / mIoU of the refined grids
+training frames, plus `keep_weight` x the cross-entropy toward the completion's own class at the candidates whose
+target is not scored (refine_loss). Evaluation: the official completion IoU / mIoU of the refined grids
 with the observation applied (hits occupied, carved voxels empty) on whole validation scenes, and the same of
 the input completions (`input_*`) for comparison.
+`unscored_added`: the share of the refined grids' occupied voxels that the head added where the target is not scored.
 Config `data`: model, root, train_sequences, val_sequences, cache, val_cache, optional val_root (default: root),
-augment, crop ([cx, cy], multiples of the U-Net's downsampling); `model`: RefineConfig keys (grid and
-num_classes come from the spec).
+augment, crop ([cx, cy], multiples of the U-Net's downsampling), keep_weight (default 0); `model`: RefineConfig
+keys (grid and num_classes come from the spec).
 """
 
 from __future__ import annotations
@@ -34,7 +36,8 @@ from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 from olsd_ros.train.config import TrainConfig, sequence_names
 
-DATA_KEYS = ("model", "root", "val_root", "train_sequences", "val_sequences", "cache", "val_cache", "augment", "crop")
+DATA_KEYS = ("model", "root", "val_root", "train_sequences", "val_sequences", "cache", "val_cache", "augment", "crop",
+             "keep_weight")
 Batch = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
 
 
@@ -45,11 +48,20 @@ def trained_voxels(model: RefineHead, completion: torch.Tensor, visibility: torc
 
 
 def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor, target: torch.Tensor,
-                weights: torch.Tensor | None = None) -> torch.Tensor:
-    """Weighted CE of the head's logits against target at trained_voxels (uint8 [B, X, Y, Z] each)."""
-    voxels = trained_voxels(model, completion, visibility, target)
+                weights: torch.Tensor | None = None, keep_weight: float = 0.0) -> torch.Tensor:
+    """Weighted CE of the head's logits against target at trained_voxels (uint8 [B, X, Y, Z] each), plus
+    `keep_weight` x the mean CE against the completion's own class at the candidates whose target is not scored
+    (the space no scan of the sequence saw: without it nothing holds the head there and it invents geometry,
+    e.g. whole layers of `trunk` above the scored heights)."""
+    near = model.candidates(completion, visibility)
+    unscored = near & (target == IGNORE) & (completion != IGNORE) if keep_weight > 0 else None
+    voxels = near & (target != IGNORE) if unscored is None else near & ((target != IGNORE) | unscored)
     logits = model.voxel_logits(completion, visibility, voxels)
-    return F.cross_entropy(logits, target[voxels].long(), weight=weights)
+    scored = target[voxels] != IGNORE
+    loss = F.cross_entropy(logits[scored], target[voxels][scored].long(), weight=weights)
+    if unscored is not None and bool((~scored).any()):
+        loss = loss + keep_weight * F.cross_entropy(logits[~scored], completion[voxels][~scored].long())
+    return loss
 
 
 class RefineTask:
@@ -78,6 +90,9 @@ class RefineTask:
                                      cfg.seed, None if crop is None else (int(crop[0]), int(crop[1])))
         self.val_set = RefinePairs(data["val_cache"], val_seqs, self.upstream, augment=False, seed=cfg.seed)
         self.weights = self._class_weights()
+        self.keep_weight = float(data.get("keep_weight", 0.0))
+        if self.keep_weight < 0:
+            raise ConfigError(f"refine data: keep_weight must be >= 0, got {self.keep_weight}")
 
     def _class_weights(self) -> torch.Tensor:
         counts = np.zeros(self.spec.num_classes, dtype=np.float64)
@@ -100,20 +115,24 @@ class RefineTask:
 
     def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
         completion, visibility, target = (t.to(device) for t in batch)
-        loss = refine_loss(model, completion, visibility, target, self.weights.to(device))
+        loss = refine_loss(model, completion, visibility, target, self.weights.to(device), self.keep_weight)
         return loss, {"ce": loss.item()}
 
     def evaluate(self, model: nn.Module, batches: Iterator[Batch], device: torch.device) -> dict[str, float]:
         """The official scores of the refined and of the input grids (observation applied) over the batches."""
         refined, given = SSCConfusion(self.spec.num_classes), SSCConfusion(self.spec.num_classes)
+        added = occupied = 0
         for completion, visibility, target in batches:
             c, v = completion.to(device), visibility.to(device)
-            grid = observed(model.refine(c, v), c, v)
-            refined.add(grid.cpu().numpy(), target.numpy())
+            grid = observed(model.refine(c, v), c, v).cpu()
+            refined.add(grid.numpy(), target.numpy())
             given.add(completion.numpy(), target.numpy())
+            added += int(((grid > 0) & (completion == 0) & (target == IGNORE)).sum())
+            occupied += int((grid > 0).sum())
         keys = ("iou_completion", "miou", "precision", "recall")
         a, b = refined.scores(), given.scores()
-        return {**{k: a[k] for k in keys}, **{f"input_{k}": b[k] for k in keys[:2]}}
+        return {**{k: a[k] for k in keys}, **{f"input_{k}": b[k] for k in keys[:2]},
+                "unscored_added": added / max(occupied, 1)}
 
     def model_config(self) -> dict[str, Any]:
         return {**self.config.to_dict(), "upstream": self.upstream,
