@@ -102,7 +102,8 @@ class PatchDecoder(nn.Module):
     """[P, in_c] -> logits [P, num_classes, px, py, pz]: MLP -> [P, hidden, px, py, pz] -> 'same' 3D convs.
 
     Outside training the convs run as their dense per-patch matrices (patch_linear: the same map; a patch of
-    4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is ~2x faster on CPU)."""
+    4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is ~2x faster on CPU), and the
+    logits come as a view of class-innermost storage (the argmax over classes reads contiguous memory)."""
 
     def __init__(self, in_c: int, num_classes: int, patch: Patch, hidden: int = 32):
         super().__init__()
@@ -117,8 +118,11 @@ class PatchDecoder(nn.Module):
         if self.training or torch.is_grad_enabled():
             h = h.view(z.shape[0], self.hidden, *self.patch)
             return self.conv2(F.silu(self.conv1(h)))
-        for conv, act in ((self.conv1, True), (self.conv2, False)):
-            weight, bias = patch_linear(conv, self.patch)
-            h = torch.addmm(bias, h, weight)
-            h = F.silu(h) if act else h
-        return h.view(z.shape[0], -1, *self.patch)
+        weight, bias = patch_linear(self.conv1, self.patch)
+        h = F.silu(torch.addmm(bias, h, weight))
+        weight, bias = patch_linear(self.conv2, self.patch)
+        c, volume = self.conv2.out_channels, weight.shape[1] // self.conv2.out_channels
+        weight = weight.view(-1, c, volume).transpose(1, 2).reshape(weight.shape[0], -1)  # columns (voxel, class)
+        bias = bias.view(c, volume).t().reshape(-1)
+        h = torch.addmm(bias, h, weight)  # classes innermost: the argmax over them reads contiguous memory
+        return h.view(z.shape[0], *self.patch, c).permute(0, 4, 1, 2, 3)
