@@ -1,5 +1,8 @@
-"""Synthetic SemanticKITTI data: layout, determinism, label ids, ground truth vs scans, errors."""
+"""Synthetic SemanticKITTI data: layout, determinism, label ids, ground truth vs scans, errors; the default
+sensor's output fixed; the measured KITTI HDL-64E and its structured missing returns."""
 
+import dataclasses
+import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +14,22 @@ from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.spec import INDOOR_SPEC, KITTI
 from olsd_ros.synth import writer
-from olsd_ros.synth.lidar import cast, hdl64e, indoor_lidar
+from olsd_ros.synth.ground import GroundMap
+from olsd_ros.synth.lidar import (
+    KITTI_EGO_BODY,
+    KITTI_HDL64E_ELEVATIONS,
+    EgoBody,
+    LidarConfig,
+    ReturnModel,
+    Scan,
+    cast,
+    hdl64e,
+    hdl64e_kitti,
+    indoor_lidar,
+)
+from olsd_ros.synth.primitives import BOX, PrimitiveList
+from olsd_ros.synth.scene import Path as RoadPath
+from olsd_ros.synth.scene import Scene
 from olsd_ros.synth.street import street_scene
 from olsd_ros.synth.writer import SynthError, SynthOptions, synthesize, synthesize_sequence
 from olsd_ros.taxonomy import INDOOR, SEMANTIC_KITTI
@@ -97,10 +115,17 @@ def test_streets_vary_and_cars_move():
     assert len({tuple(c) for c in counts}) == 3
 
 
+def _digest(scan: Scan) -> str:
+    return hashlib.sha256(scan.points.tobytes() + scan.label.tobytes() + scan.instance.tobytes()).hexdigest()
+
+
 def test_full_hdl64e_scan_is_realistic():
     rng = np.random.default_rng(5)
     scan = cast(street_scene(rng, np.zeros(1)), 0.0, hdl64e(), rng)
     assert 100_000 <= len(scan.points) <= 135_000  # real HDL-64E scans in KITTI: ~120k
+    # the default sensor's output, computed before hdl64e_kitti was added: the models were trained on it
+    assert len(scan.points) == 124_457
+    assert _digest(scan) == "179ea37bd03baa448ec2406ad934e9eaa4b22fe6f653a1a8c52be1eb5d94b41c"
     r = np.linalg.norm(scan.points[:, :3], axis=1)
     assert r.min() >= 2.0 and r.max() <= 80.0
     inten = scan.points[:, 3]
@@ -167,4 +192,110 @@ def test_ring32_sensor_preset_scans_32_rings(tmp_path):
     assert 0.7 * 32 * 120 < len(scan) <= 32 * 120
     rings = np.bincount(ring_of(scan[:, :3], lidar), minlength=32)
     assert len(rings) == 32 and (rings > 0).sum() >= 28  # every ring returns (the top ones may see sky)
-    assert set(SENSORS) == {"hdl64e", "ring32", "indoor32"} and len(SENSORS["ring32"]().elevations) == 32
+    assert set(SENSORS) == {"hdl64e", "hdl64e_kitti", "ring32", "indoor32"}
+    assert len(SENSORS["ring32"]().elevations) == 32
+
+
+def test_synth_cli_offers_every_sensor():
+    from olsd_ros.cli.synth import SENSOR_NAMES
+    from olsd_ros.synth.lidar import SENSORS
+
+    assert SENSOR_NAMES == tuple(SENSORS)
+
+
+def test_default_sensor_writes_what_it_wrote_before(tmp_path):
+    """`olsd synth --preset kitti` without --sensor must keep writing the files the shipped models were trained
+    on: a scan and a whole small sequence, digests computed before hdl64e_kitti was added."""
+    assert SynthOptions("kitti").sensor == hdl64e() and hdl64e().returns is None
+    rng = np.random.default_rng(7)
+    scan = cast(street_scene(rng, np.zeros(1)), 0.0, hdl64e(columns=360), rng)
+    assert len(scan.points) == 21_503
+    assert _digest(scan) == "4058b9541307e00177102bdcd7190b64daca4a4fd8d418b9e63737b5bb5a3653"
+    opts = SynthOptions("kitti", frames=2, gt_every=2, lidar=hdl64e(columns=180))
+    folder, _ = synthesize_sequence(tmp_path, 11, opts=opts, progress=False)
+    digest = hashlib.sha256()
+    for p in sorted(folder.rglob("*")):
+        if p.is_file():
+            digest.update(str(p.relative_to(folder)).encode())
+            digest.update(p.read_bytes())
+    assert digest.hexdigest() == "f744239307ec32d00144beecebde82d57e18ba75718770391dc34e478830d121"
+
+
+def test_kitti_sensor_has_the_measured_beam_table():
+    lidar = hdl64e_kitti()
+    el = np.asarray(lidar.elevations)
+    assert lidar.elevations == KITTI_HDL64E_ELEVATIONS and len(el) == 64 and lidar.columns == 2083
+    assert (np.diff(el) < 0).all()  # top first, strictly falling
+    assert el[0] == pytest.approx(2.629) and el[-1] == pytest.approx(-23.741)
+    gaps = -np.diff(el)  # two blocks, neither evenly spaced like the old table's
+    assert 0.30 < gaps[:31].mean() < 0.38 and 0.45 < gaps[32:].mean() < 0.53 and gaps.std() > 0.05
+    assert not np.allclose(el, hdl64e().elevations, atol=0.1)
+    assert lidar.returns is not None and lidar.returns.body == KITTI_EGO_BODY
+
+
+def test_ego_body_takes_the_steep_rays_near_the_car():
+    body = EgoBody(drop=0.73, front=2.0, back=2.0, half_front=1.0, half_back=1.0)
+    down = np.radians(25.0)
+    dirs = np.array([[np.cos(down), 0.0, -np.sin(down)],  # crosses the plane 1.57 m ahead: inside
+                     [-np.cos(down), 0.0, -np.sin(down)],  # 1.57 m behind: inside
+                     [0.0, np.cos(down), -np.sin(down)],  # 1.57 m to the left: beyond the 1 m half width
+                     [np.cos(0.2), 0.0, -np.sin(0.2)],  # shallow: crosses 3.6 m ahead
+                     [1.0, 0.0, 0.0]])  # level
+    assert body.blocks(dirs).tolist() == [True, True, False, False, False]
+    hit_t = np.array([1.0, 10.0, 10.0, 10.0, 10.0])  # the first ray meets something before the body's plane
+    assert body.blocks(dirs, hit_t).tolist() == [False, True, False, False, False]
+
+
+def _test_scene() -> Scene:
+    """A flat road with three dark or bright walls: a dark and a bright one along the road on either side (seen
+    at glancing incidence, 8-20 m), a dark one across it 25 m ahead (seen head-on)."""
+    n = 240
+    ground = GroundMap(np.full((n, n), 40, np.uint16), np.zeros((n, n), bool), np.full((n, n), 0.25, np.float32),
+                       np.array([-60.0, -60.0]), 0.5, 0.15, 40)
+    walls = PrimitiveList()
+    walls.add(BOX, (14.0, 3.1, 1.5), (6.0, 0.1, 1.5), 0.0, 50, 0.06, instance=1)  # dark, glancing
+    walls.add(BOX, (14.0, -3.1, 1.5), (6.0, 0.1, 1.5), 0.0, 50, 0.5, instance=2)  # bright, glancing
+    walls.add(BOX, (25.0, 0.0, 1.5), (0.1, 1.5, 1.5), 0.0, 50, 0.06, instance=3)  # dark, head-on
+    return Scene(ground, walls.build(), ego=RoadPath.from_points(np.array([[0.0, 0.0], [100.0, 0.0]])), bounce=0.0)
+
+
+def _returned_shares(scene: Scene, lidar: LidarConfig) -> dict[str, float]:
+    """Share of the rays that reach each wall / the ground close ahead / the ground under the lowest 8 beams that
+    come back (against the same sensor that loses nothing)."""
+    kept = cast(scene, 0.0, lidar, np.random.default_rng(0))
+    every = cast(scene, 0.0, dataclasses.replace(lidar, dropout=0.0, returns=ReturnModel(0.0, 0.0, 1.0)),
+                 np.random.default_rng(0))
+
+    def groups(scan: Scan) -> dict[str, np.ndarray]:
+        xyz = scan.points[:, :3]
+        near_front = (np.hypot(xyz[:, 0], xyz[:, 1]) < 4.5) & (np.abs(np.arctan2(xyz[:, 1], xyz[:, 0])) < 0.26)
+        steep = np.degrees(np.arctan2(xyz[:, 2], np.hypot(xyz[:, 0], xyz[:, 1]))) < lidar.elevations[-8] + 0.1
+        ground = scan.instance == 0
+        out = {f"wall {i}": scan.instance == i for i in (1, 2, 3)}
+        return out | {"ground ahead": ground & near_front, "lowest beams": ground & steep}
+
+    k, e = groups(kept), groups(every)
+    assert all(e[g].sum() > 200 for g in e)
+    return {g: k[g].sum() / e[g].sum() for g in e}
+
+
+def test_structured_missing_returns_against_the_old_dropout():
+    scene = _test_scene()
+    old, new = _returned_shares(scene, hdl64e()), _returned_shares(scene, hdl64e_kitti())
+    # the old sensor loses the same ~3% everywhere on this scene
+    assert all(0.93 < v <= 1.0 for v in old.values()), old
+    # the new one: the car's body takes the lowest beams ahead of it, and much of them all round ...
+    assert new["ground ahead"] < 0.1 and new["lowest beams"] < 0.8 and new["lowest beams"] < old["lowest beams"] - 0.15
+    # ... dark surfaces seen at a glancing angle drop, bright ones or dark ones seen head-on hardly
+    assert new["wall 1"] < new["wall 2"] - 0.2 and new["wall 1"] < new["wall 3"] - 0.2
+    assert new["wall 2"] > 0.95 and new["wall 3"] > 0.95
+    assert new["wall 1"] < old["wall 1"] - 0.2
+
+
+def test_kitti_sensor_sequence(tmp_path):
+    opts = SynthOptions("kitti", frames=1, gt_every=1, lidar=hdl64e_kitti(columns=180))
+    folder, stats = synthesize_sequence(tmp_path, 3, opts=opts, progress=False)
+    frame = SequenceReader(folder, KITTI.grid).frame(0)
+    SEMANTIC_KITTI.to_learning(frame.labels, "labels")
+    assert 0.6 * 64 * 180 < len(frame.scan) == stats["points"][0] < 64 * 180
+    assert (frame.voxels["label"][occupancy(frame.scan, KITTI)] > 0).mean() >= 0.99

@@ -1,4 +1,5 @@
-"""`olsd sim-vs-real --real SEQ... --synthetic SEQ... --out DIR`: synthetic scans against real ones."""
+"""`olsd sim-vs-real --real SEQ... --synthetic SEQ... [--synthetic SEQ... --label A --label B] --out DIR`:
+synthetic scans against real ones; `--real SEQ --beam-table` prints the real HDL-64E table the simulator uses."""
 
 from __future__ import annotations
 
@@ -7,18 +8,31 @@ from pathlib import Path
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("sim-vs-real", help="compare synthetic and real scans (points, rings, ranges, "
-                              "ground, classes, intensity) with plots")
+    p = subparsers.add_parser("sim-vs-real", help="compare synthetic and real scans (points, rings, missing rays, "
+                              "ranges, ground, classes, intensity) with plots")
     p.add_argument("--real", nargs="+", type=Path, required=True, help="real SemanticKITTI sequence folders")
-    p.add_argument("--synthetic", nargs="+", type=Path, required=True, help="synthetic sequence folders")
-    p.add_argument("--out", type=Path, required=True, help="output folder (json, png)")
+    p.add_argument("--synthetic", nargs="+", type=Path, action="append",
+                   help="synthetic sequence folders; repeat the option for several groups (one --label each)")
+    p.add_argument("--label", action="append",
+                   help="a name per --synthetic group, in order (default: synthetic, or synthetic 1, 2, ...)")
+    p.add_argument("--out", type=Path, help="output folder (json, png)")
     p.add_argument("--scans", type=int, default=10, help="scans per sequence")
+    p.add_argument("--beam-table", action="store_true",
+                   help="print the HDL-64E beam table, ego body and rack shadow measured from the --real scans (as "
+                   "olsd_ros.synth.lidar's constants) and stop")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from olsd_ros.bench.sim_real import compare, markdown
+    from olsd_ros.bench.sim_real import beam_table_source, compare, markdown, measure_hdl64e
+    from olsd_ros.errors import DataFormatError
 
-    print(markdown(compare(args.real, args.synthetic, args.out, args.scans)))
-    print(f"\nfigures: {args.out / 'sim_vs_real.png'}, {args.out / 'bev.png'}")
+    if args.beam_table:
+        print(beam_table_source(measure_hdl64e(args.real, args.scans)))
+        return 0
+    if not args.synthetic or args.out is None:
+        raise DataFormatError("give --synthetic SEQ... and --out DIR (or --beam-table)")
+    groups = args.synthetic if len(args.synthetic) > 1 or args.label else args.synthetic[0]
+    print(markdown(compare(args.real, groups, args.out, args.scans, labels=args.label)))
+    print(f"\nfigures: {args.out / 'sim_vs_real.png'}, {args.out / 'missing.png'}, {args.out / 'bev.png'}")
     return 0

@@ -1,9 +1,11 @@
-"""`olsd synth --preset {kitti,indoor} --seed S --sequences N [--first I] --frames F --out DIR`: synthetic
-SemanticKITTI data."""
+"""`olsd synth --preset {kitti,indoor} --seed S --sequences N [--first I] --frames F [--sensor NAME] --out DIR`:
+synthetic SemanticKITTI data."""
 
 from __future__ import annotations
 
 import argparse
+
+SENSOR_NAMES = ("hdl64e", "hdl64e_kitti", "ring32", "indoor32")  # olsd_ros.synth.lidar.SENSORS, without importing it
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -15,9 +17,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="index of the first sequence (extends a dataset: --first 6 --sequences 4 writes 06..09)")
     p.add_argument("--frames", type=int, default=50, help="frames per sequence (10 Hz)")
     p.add_argument("--gt-every", type=int, default=5, help="write ground-truth voxels every n-th frame")
-    p.add_argument("--sensor", choices=("hdl64e", "ring32", "indoor32"),
-                   help="the LiDAR (default: the preset's: hdl64e for kitti, indoor32 for indoor); ring32 is a "
-                   "32-ring sensor like the real driver message in ../shared/data/pointcloud2_real")
+    p.add_argument("--sensor", choices=SENSOR_NAMES,
+                   help="the LiDAR (default: the preset's: hdl64e for kitti, indoor32 for indoor); hdl64e_kitti is "
+                   "KITTI's HDL-64E as measured from the real sample (its beam table; missing returns from the car's "
+                   "body and roof rack, dark and glancing surfaces, range); ring32 is a 32-ring sensor like the real "
+                   "driver message in ../shared/data/pointcloud2_real")
     p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
     p.add_argument("--overwrite", action="store_true", help="replace sequences that already exist")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
