@@ -38,7 +38,7 @@ model:
 provenance:
   steps: 3000
   seed: 0
-  wall_time_s: 1728.0
+  wall_time_s: 1586.0
   world_size: 1
   device: cpu
   data:
@@ -67,6 +67,7 @@ provenance:
     cache: runs/refine_cache_indoor_more
     val_cache: runs/refine_cache_indoor_more
     augment: true
+    keep_weight: 0.05
   train:
     steps: 3000
     batch_size: 2
@@ -85,8 +86,40 @@ provenance:
     eval_batches: 5
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-17T20:45:32Z'
+  date: '2026-12-17T23:07:30Z'
+  init_from:
+    dir: models/indoor/refine
+    sha256: 7f63f33c43e3f756129c8d00f5d96b5da72823c0279f8875693b7c45f172221a
+    steps: 3000
+    wall_time_s: 1728.0
+    data:
+      model: models/indoor
+      root: data/synth_indoor_more
+      train_sequences:
+      - '12'
+      - '13'
+      - '14'
+      - '15'
+      - '16'
+      - '17'
+      - '18'
+      - '19'
+      - '20'
+      - '21'
+      - '22'
+      - '23'
+      - '24'
+      - '25'
+      - '26'
+      - '27'
+      val_sequences:
+      - '28'
+      - '29'
+      cache: runs/refine_cache_indoor_more
+      val_cache: runs/refine_cache_indoor_more
+      augment: true
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 7f63f33c43e3f756129c8d00f5d96b5da72823c0279f8875693b7c45f172221a
+  sha256: 701efb3ec5fb3aa46020e7e96597e69cb3021c590ec75afb513e8ede6a0604ab
