@@ -44,9 +44,9 @@ model:
   - 0.08793
   - 0.10831
 provenance:
-  steps: 6000
+  steps: 3000
   seed: 0
-  wall_time_s: 2534.7
+  wall_time_s: 1459.5
   world_size: 1
   device: cpu
   data:
@@ -87,11 +87,12 @@ provenance:
     cache: runs/refine_cache_kitti_more
     val_cache: runs/refine_cache_kitti_more
     augment: true
+    keep_weight: 0.05
     crop:
     - 128
     - 128
   train:
-    steps: 6000
+    steps: 3000
     batch_size: 2
     lr: 0.002
     weight_decay: 0.01
@@ -108,8 +109,55 @@ provenance:
     eval_batches: 5
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-17T20:15:41Z'
+  date: '2026-12-17T23:21:32Z'
+  init_from:
+    dir: models/kitti/refine
+    sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+    steps: 6000
+    wall_time_s: 2534.7
+    data:
+      model: models/kitti
+      root: data/synth_kitti_more
+      train_sequences:
+      - '30'
+      - '31'
+      - '32'
+      - '33'
+      - '34'
+      - '35'
+      - '36'
+      - '37'
+      - '38'
+      - '39'
+      - '40'
+      - '41'
+      - '42'
+      - '43'
+      - '44'
+      - '45'
+      - '46'
+      - '47'
+      - '48'
+      - '49'
+      - '50'
+      - '51'
+      - '52'
+      - '53'
+      - '54'
+      - '55'
+      - '56'
+      - '57'
+      val_sequences:
+      - '58'
+      - '59'
+      cache: runs/refine_cache_kitti_more
+      val_cache: runs/refine_cache_kitti_more
+      augment: true
+      crop:
+      - 128
+      - 128
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+  sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
