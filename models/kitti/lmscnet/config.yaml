@@ -37,9 +37,9 @@ model:
   - 0.08699
   - 0.10734
 provenance:
-  steps: 2000
-  seed: 1
-  wall_time_s: 3533.0
+  steps: 700
+  seed: 2
+  wall_time_s: 837.8
   world_size: 1
   device: cpu
   data:
@@ -81,7 +81,7 @@ provenance:
     - 128
     - 128
   train:
-    steps: 2000
+    steps: 700
     batch_size: 2
     lr: 0.0005
     weight_decay: 0.01
@@ -98,55 +98,55 @@ provenance:
     eval_batches: 5
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-17T20:34:23Z'
+  date: '2026-12-17T23:36:26Z'
   init_from:
     dir: models/kitti/lmscnet
-    sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
+    sha256: 358934b9c42b5a9615168d7c10a6231dc14f05205b13be82c4ac07743f6768c3
     steps: 2000
-    wall_time_s: 3050.6
+    wall_time_s: 3533.0
     data:
-      root: data/synth_kitti_train
+      root: data/synth_kitti_more
       train_sequences:
-      - '00'
-      - '01'
-      - '02'
-      - '03'
-      - '04'
-      - '06'
-      - '07'
-      - 08
-      - 09
-      - '10'
-      - '11'
-      - '12'
-      - '13'
-      - '14'
-      - '15'
-      - '16'
-      - '17'
-      - '18'
-      - '19'
-      - '20'
-      - '21'
-      - '22'
-      - '23'
-      - '24'
-      - '25'
-      - '26'
-      - '27'
-      - '28'
-      - '29'
+      - '30'
+      - '31'
+      - '32'
+      - '33'
+      - '34'
+      - '35'
+      - '36'
+      - '37'
+      - '38'
+      - '39'
+      - '40'
+      - '41'
+      - '42'
+      - '43'
+      - '44'
+      - '45'
+      - '46'
+      - '47'
+      - '48'
+      - '49'
+      - '50'
+      - '51'
+      - '52'
+      - '53'
+      - '54'
+      - '55'
+      - '56'
+      - '57'
       val_sequences:
-      - '05'
+      - '58'
+      - '59'
       augment: true
       crop:
       - 128
       - 128
     init_from:
       dir: models/kitti/lmscnet
-      sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
-      steps: 1500
-      wall_time_s: 1903.7
+      sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
+      steps: 2000
+      wall_time_s: 3050.6
       data:
         root: data/synth_kitti_train
         train_sequences:
@@ -155,6 +155,30 @@ provenance:
         - '02'
         - '03'
         - '04'
+        - '06'
+        - '07'
+        - 08
+        - 09
+        - '10'
+        - '11'
+        - '12'
+        - '13'
+        - '14'
+        - '15'
+        - '16'
+        - '17'
+        - '18'
+        - '19'
+        - '20'
+        - '21'
+        - '22'
+        - '23'
+        - '24'
+        - '25'
+        - '26'
+        - '27'
+        - '28'
+        - '29'
         val_sequences:
         - '05'
         augment: true
@@ -163,9 +187,9 @@ provenance:
         - 128
       init_from:
         dir: models/kitti/lmscnet
-        sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+        sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
         steps: 1500
-        wall_time_s: 1807.4
+        wall_time_s: 1903.7
         data:
           root: data/synth_kitti_train
           train_sequences:
@@ -182,9 +206,9 @@ provenance:
           - 128
         init_from:
           dir: models/kitti/lmscnet
-          sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
-          steps: 1600
-          wall_time_s: 1149.0
+          sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+          steps: 1500
+          wall_time_s: 1807.4
           data:
             root: data/synth_kitti_train
             train_sequences:
@@ -199,8 +223,27 @@ provenance:
             crop:
             - 128
             - 128
-          init_from: null
+          init_from:
+            dir: models/kitti/lmscnet
+            sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+            steps: 1600
+            wall_time_s: 1149.0
+            data:
+              root: data/synth_kitti_train
+              train_sequences:
+              - '00'
+              - '01'
+              - '02'
+              - '03'
+              - '04'
+              val_sequences:
+              - '05'
+              augment: true
+              crop:
+              - 128
+              - 128
+            init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 358934b9c42b5a9615168d7c10a6231dc14f05205b13be82c4ac07743f6768c3
+  sha256: 71cd1c3168214e514d150b4f4780293459de60c8d143a9ec23df24a0b1a34f0a
