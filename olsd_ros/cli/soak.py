@@ -24,9 +24,9 @@ def add_parser(subparsers: Any) -> None:
                    "sample in test/data of a source checkout)")
     p.add_argument("--log", type=Path, default=Path("soak_node.log"), help="the node's output")
     p.add_argument("--mmap-threshold", type=int, default=0,
-                   help="run the node with glibc's MALLOC_MMAP_THRESHOLD_ fixed at this many bytes, so freed "
-                        "large buffers go back to the OS (0: glibc's dynamic threshold, which lets the RSS "
-                        "floor ratchet up over the first completions before it plateaus)")
+                   help="run the node with glibc's MALLOC_MMAP_THRESHOLD_ at this many bytes (0: the node's "
+                        "own setting, 8 MiB pinned at start-up by olsd_ros.node.memory; glibc's dynamic "
+                        "threshold would let the RSS floor ratchet up over the first thousand scans)")
     p.add_argument("--out", type=Path, help="write the JSON report here")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=run)

@@ -430,6 +430,9 @@ def main(args: list[str] | None = None) -> int:
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
+    from olsd_ros.node.memory import pin_mmap_threshold
+
+    pin_mmap_threshold()  # before the first scan-sized buffer: a flat resident set over long runs
     rclpy.init(args=args)
     try:
         node = CompletionNode(load_pipeline)
