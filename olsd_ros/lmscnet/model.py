@@ -101,13 +101,14 @@ class ResConv3d(nn.Module):
                   rest.remainder(nz))
         k = torch.arange(-1, 2, device=x.device) * d
         grid = torch.meshgrid(k, k, k, indexing="ij")  # offsets in (kx, ky, kz) order, the kernel's
+        sizes = (nx, ny, nz)
         near = [c[:, None] + o.reshape(1, -1) for c, o in zip(centre[1:], grid, strict=True)]  # 3 x [M, 27]
         inside = torch.ones_like(near[0], dtype=torch.bool)
-        for n, size in zip(near, (nx, ny, nz), strict=True):
+        for n, size in zip(near, sizes, strict=True):
             inside &= (n >= 0) & (n < size)
         channels_last = x.movedim(1, -1)
-        patches = channels_last[(bi[:, None], *(n.clamp(0, size - 1) for n, size in zip(near, (nx, ny, nz),
-                                                                                        strict=True)))]
+        clamped = [n.clamp(0, size - 1) for n, size in zip(near, sizes, strict=True)]
+        patches = channels_last[(bi[:, None], *clamped)]
         patches = (F.relu(patches) * inside[..., None]).reshape(rows.numel(), -1)  # [M, 27 * F], (kx, ky, kz, f)
         kernel = self.conv.weight.permute(0, 2, 3, 4, 1).reshape(f, -1)  # [F, 27 * F], the same order
         return channels_last[centre] + torch.addmm(self.conv.bias, patches, kernel.t())
@@ -125,11 +126,14 @@ class HeightHead3d(nn.Module):
         self.blocks = nn.Sequential(*(ResConv3d(features, d) for d in dilations))
         self.classifier = nn.Linear(features, num_classes)
 
+    def _lifted(self, bev: torch.Tensor) -> torch.Tensor:
+        """[B, F, X, Y, Z] (a permuted view of the 1x1 lift's output)."""
+        b, _, x, y = bev.shape
+        return self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
+
     def voxel_features(self, bev: torch.Tensor) -> torch.Tensor:
         """[B, X, Y, Z, F]: the per-voxel features the classifier reads."""
-        b, _, x, y = bev.shape
-        h = self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
-        h = self.blocks(h.contiguous(memory_format=torch.channels_last_3d))
+        h = self.blocks(self._lifted(bev).contiguous(memory_format=torch.channels_last_3d))
         return F.relu(h).movedim(1, -1)
 
     def forward(self, bev: torch.Tensor) -> torch.Tensor:
@@ -139,8 +143,7 @@ class HeightHead3d(nn.Module):
         """Logits [M, C] at the True voxels of bool voxels [B, X, Y, Z] (row-major order): forward's values there,
         with the last residual conv evaluated at those voxels only (ResConv3d.at; the dense 3D conv over every
         voxel dominates the cost when M is a scan's hits)."""
-        b, _, x, y = bev.shape
-        h = self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
+        h = self._lifted(bev)
         if len(self.blocks) == 0:
             return self.classifier(F.relu(h.movedim(1, -1)[voxels]))
         if len(self.blocks) > 1:

@@ -41,26 +41,21 @@ DATA_KEYS = ("model", "root", "val_root", "train_sequences", "val_sequences", "c
 Batch = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
 
 
-def trained_voxels(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor,
-                   target: torch.Tensor) -> torch.Tensor:
-    """bool [B, X, Y, Z]: the head's candidate voxels whose target is scored."""
-    return model.candidates(completion, visibility) & (target != IGNORE)
-
-
 def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor, target: torch.Tensor,
                 weights: torch.Tensor | None = None, keep_weight: float = 0.0) -> torch.Tensor:
-    """Weighted CE of the head's logits against target at trained_voxels (uint8 [B, X, Y, Z] each), plus
-    `keep_weight` x the mean CE against the completion's own class at the candidates whose target is not scored
-    (the space no scan of the sequence saw: without it nothing holds the head there and it invents geometry,
-    e.g. whole layers of `trunk` above the scored heights)."""
+    """Weighted CE of the head's logits against target at its candidate voxels whose target is scored (uint8
+    [B, X, Y, Z] each), plus `keep_weight` x the mean CE against the completion's own class at the candidates
+    whose target is not scored (the space no scan of the sequence saw: without it nothing holds the head there
+    and it invents geometry, e.g. whole layers of `trunk` above the scored heights)."""
     near = model.candidates(completion, visibility)
-    unscored = near & (target == IGNORE) & (completion != IGNORE) if keep_weight > 0 else None
-    voxels = near & (target != IGNORE) if unscored is None else near & ((target != IGNORE) | unscored)
+    scored = near & (target != IGNORE)
+    kept = near & (target == IGNORE) & (completion != IGNORE) if keep_weight > 0 else torch.zeros_like(scored)
+    voxels = scored | kept
     logits = model.voxel_logits(completion, visibility, voxels)
-    scored = target[voxels] != IGNORE
-    loss = F.cross_entropy(logits[scored], target[voxels][scored].long(), weight=weights)
-    if unscored is not None and bool((~scored).any()):
-        loss = loss + keep_weight * F.cross_entropy(logits[~scored], completion[voxels][~scored].long())
+    is_scored = scored[voxels]
+    loss = F.cross_entropy(logits[is_scored], target[voxels][is_scored].long(), weight=weights)
+    if bool(kept.any()):
+        loss = loss + keep_weight * F.cross_entropy(logits[~is_scored], completion[voxels][~is_scored].long())
     return loss
 
 
