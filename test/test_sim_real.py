@@ -12,6 +12,7 @@ import pytest
 from olsd_ros.bench.sim_real import (
     azimuth,
     beam_table_source,
+    class_distance,
     measure_hdl64e,
     ring_gaps,
     ring_of,
@@ -97,6 +98,7 @@ def test_statistics_of_a_known_scan(tmp_path):
     result = json.loads((tmp_path / "o" / "sim_vs_real.json").read_text())
     assert set(result) == {"sensor", "real", "synthetic"}
     assert result["real"] == result["synthetic"] and result["real"]["top_classes"] == {"road": 0.9, "building": 0.1}
+    assert class_distance(result["real"]["class_shares"], {"road": 0.5, "car": 0.5}) == pytest.approx(0.5)
     for name in ("sim_vs_real.png", "missing.png", "bev.png"):
         assert (tmp_path / "o" / name).is_file()
 
@@ -116,7 +118,9 @@ def test_two_labeled_synthetic_groups_and_misses_beside_a_class(tmp_path, capsys
     argv = ["sim-vs-real", "--real", str(seqs["full"]), "--synthetic", str(seqs["full"]), "--synthetic",
             str(seqs["holed"]), "--label", "old", "--label", "new", "--out", str(out)]
     assert main(argv) == 0
-    assert "| | real | old | new |" in capsys.readouterr().out
+    table = capsys.readouterr().out
+    assert "| | real | old | new |" in table
+    assert "| class shares, total variation from real | 0.00 | 0.00 | 0.01 |" in table  # car 0.2 against 19/98
     result = json.loads((out / "sim_vs_real.json").read_text())
     assert set(result) == {"sensor", "real", "old", "new"} and result["real"] == result["old"]
     assert result["real"]["rings_from_order"] == 1 and result["real"]["turn_returned"] == pytest.approx(1.0)

@@ -115,6 +115,20 @@ def test_streets_vary_and_cars_move():
     assert len({tuple(c) for c in counts}) == 3
 
 
+def test_residential_streets_are_greener_and_closer_built():
+    for seed in range(2):  # the same seeds, drawn as the mixed streets and as residential ones
+        share = {}
+        for residential in (0.0, 1.0):
+            rng = np.random.default_rng(seed)
+            scan = cast(street_scene(rng, np.zeros(1), residential), 0.0, hdl64e(columns=180), rng)
+            building = scan.label == 50
+            near = float(np.median(np.linalg.norm(scan.points[building, :2], axis=1)))
+            share[residential] = (np.mean(scan.label == 70), np.mean(scan.label == 72), near)
+        (veg, terrain, near), (veg_r, terrain_r, near_r) = share[0.0], share[1.0]
+        assert veg_r > veg and terrain_r < terrain  # hedges and street trees; the gardens paved
+        assert near_r < 20.0 < near  # a row of houses along the sidewalk
+
+
 def _digest(scan: Scan) -> str:
     return hashlib.sha256(scan.points.tobytes() + scan.label.tobytes() + scan.instance.tobytes()).hexdigest()
 
@@ -150,7 +164,8 @@ def test_indoor_preset(tmp_path):
 
 @pytest.mark.parametrize("argv", [["--preset", "outdoor"], ["--frames", "0"], ["--sequences", "0"],
                                   ["--seed", "-1"], ["--gt-every", "0"],
-                                  ["--first", "99", "--sequences", "2"], ["--first", "-1"]])
+                                  ["--first", "99", "--sequences", "2"], ["--first", "-1"],
+                                  ["--residential", "1.5"], ["--preset", "indoor", "--residential", "0.5"]])
 def test_bad_arguments_are_reported(tmp_path, argv, capsys):
     assert main(["synth", "--out", str(tmp_path), "--no-progress", *argv]) == 2
     assert "error" in capsys.readouterr().err

@@ -193,7 +193,13 @@ def _summary(s: SideStats) -> dict[str, Any]:
             "ground_share": float(s.ground.mean()) if len(s.ground) else None,
             "intensity_median_decile": int(np.searchsorted(np.cumsum(s.intensity), 0.5)),
             "missing_beside": {c: float(s.beside[tax.class_names.index(c)]) for c in BESIDE} if labeled else None,
-            "top_classes": {tax.class_names[i]: float(s.classes[i]) for i in top if s.classes[i] > 0}}
+            "top_classes": {tax.class_names[i]: float(s.classes[i]) for i in top if s.classes[i] > 0},
+            "class_shares": {tax.class_names[i]: float(c) for i, c in enumerate(s.classes) if c > 0}}
+
+
+def class_distance(a: dict[str, float], b: dict[str, float]) -> float:
+    """Total-variation distance (0..1) of two class-share dicts (class name -> share of labeled points)."""
+    return 0.5 * sum(abs(a.get(k, 0.0) - b.get(k, 0.0)) for k in set(a) | set(b))
 
 
 def _groups(synthetic: list[Path] | list[list[Path]], labels: list[str] | None) -> list[tuple[str, list[Path]]]:
@@ -323,6 +329,11 @@ def markdown(result: dict[str, Any]) -> str:
         lines.append(f"| rays missing beside {c} (gaps of <= {SHORT_GAP}) | " + " | ".join(cells) + " |")
     tops = [", ".join(f"{k} {v:.0%}" for k, v in result[n]["top_classes"].items()) for n in names]
     lines.append("| most frequent classes | " + " | ".join(tops) + " |")
+    real = result[names[0]].get("class_shares")
+    if real:
+        cells = ["-" if not result[n].get("class_shares") else f"{class_distance(real, result[n]['class_shares']):.2f}"
+                 for n in names]
+        lines.append(f"| class shares, total variation from {names[0]} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 

@@ -22,6 +22,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "KITTI's HDL-64E as measured from the real sample (its beam table; missing returns from the car's "
                    "body and roof rack, dark and glancing surfaces, range); ring32 is a 32-ring sensor like the real "
                    "driver message in ../shared/data/pointcloud2_real")
+    p.add_argument("--residential", type=float, default=0.0, metavar="SHARE",
+                   help="kitti: the share of streets drawn as residential ones (narrow two-way road, cars parked on "
+                   "both sides, hedges and front gardens, street trees, rows of houses, like KITTI's); default 0")
     p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
     p.add_argument("--overwrite", action="store_true", help="replace sequences that already exist")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -33,7 +36,8 @@ def run(args: argparse.Namespace) -> int:
     from olsd_ros.synth.writer import SynthOptions, synthesize
 
     lidar = SENSORS[args.sensor]() if args.sensor else None
-    opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every, lidar=lidar)
+    opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every, lidar=lidar,
+                        residential=args.residential)
     folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress,
                          args.first)
     for folder in folders:

@@ -2,7 +2,9 @@
 fences, hedges, trees, poles, signs, parked and moving vehicles, people and bicycles.
 
 One `urban` draw in 0..1 per scene (rural park road .. dense city street) steers most densities,
-and every width, setback and count is drawn on top of it, so streets vary a lot by seed.
+and every width, setback and count is drawn on top of it, so streets vary a lot by seed. A share of
+scenes can instead be `residential` streets like KITTI's: a narrow two-way road with cars parked along
+the kerbs, narrow sidewalks, paved front gardens behind hedges, street trees, rows of 2-4 storey houses.
 """
 
 from __future__ import annotations
@@ -47,7 +49,17 @@ def _main_path(rng: np.random.Generator, length: float) -> Path:
     return Path.from_points(xy)
 
 
-def _road(rng: np.random.Generator, path: Path, urban: float) -> Road:
+def _residential_road(rng: np.random.Generator, path: Path) -> Road:
+    """One lane each way, parking on either side or both, 1.5-3 m sidewalks, 1-3.5 m paved front gardens."""
+    parking = tuple(rng.uniform(1.9, 2.3) if rng.random() < 0.6 else 0.0 for _ in range(2))
+    sidewalk = tuple(rng.uniform(1.5, 3.0) for _ in range(2))
+    setback = tuple(rng.uniform(1.0, 3.5) for _ in range(2))
+    return Road(path, 1, rng.uniform(2.8, 3.3), True, parking, sidewalk, setback, (SIDEWALK_ID, SIDEWALK_ID))
+
+
+def _road(rng: np.random.Generator, path: Path, urban: float, residential: bool = False) -> Road:
+    if residential:
+        return _residential_road(rng, path)
     lanes = int(rng.choice([1, 2], p=[0.7, 0.3]))
     two_way = rng.random() > 0.15
     lane_w = rng.uniform(2.9, 3.7)
@@ -120,29 +132,39 @@ def _side_pose(road: Road, s: float, side: int, d: float) -> tuple[float, float,
     return float(xy[0]), float(xy[1]), float(h)
 
 
-def _buildings(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float) -> None:
+def _buildings(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float,
+               residential: bool = False) -> None:
     rng = lay.rng
-    density = np.clip(0.3 + 0.7 * urban + rng.normal(0.0, 0.15), 0.15, 0.97)
+    density = rng.uniform(0.85, 0.97) if residential else np.clip(0.3 + 0.7 * urban + rng.normal(0.0, 0.15), 0.15, 0.97)
     s = s_range[0] + rng.uniform(0, 10)
     front = road.edge(side, SETBACK) + 0.2
     while s < s_range[1]:
-        half_l = rng.uniform(4.0, 13.0) if urban > 0.5 else rng.uniform(4.0, 8.0)
-        half_d = rng.uniform(4.0, 9.0)
-        height = rng.uniform(7.0, 22.0) if rng.random() < urban else rng.uniform(4.5, 9.0)
-        extra = rng.uniform(0.0, 0.6) if urban > 0.5 else rng.uniform(0.0, 3.0)
+        if residential:  # houses of 2-4 storeys in a near-continuous row
+            half_l, half_d, height = rng.uniform(5.0, 10.0), rng.uniform(5.0, 8.0), rng.uniform(7.0, 14.0)
+            extra = rng.uniform(0.2, 1.5)
+        else:
+            half_l = rng.uniform(4.0, 13.0) if urban > 0.5 else rng.uniform(4.0, 8.0)
+            half_d = rng.uniform(4.0, 9.0)
+            height = rng.uniform(7.0, 22.0) if rng.random() < urban else rng.uniform(4.5, 9.0)
+            extra = rng.uniform(0.0, 0.6) if urban > 0.5 else rng.uniform(0.0, 3.0)
         x, y, h = _side_pose(road, s + half_l, side, front + extra)
         yaw = h if side == 0 else h + np.pi  # the builder's +y (depth) points away from the road
         cx, cy = x - np.sin(yaw) * half_d, y + np.cos(yaw) * half_d
         if rng.random() < density and lay.claim(cx, cy, yaw, half_l + 0.3, half_d + 0.3, (LOT,)):
             ob.building(lay.placer(x, y, yaw), rng, half_l, half_d, height)
-        s += 2 * half_l + (0.0 if rng.random() < urban * 0.8 else rng.uniform(1.0, 10.0))
+        gap = rng.uniform(0.5, 4.0) if residential else 0.0 if rng.random() < urban * 0.8 else rng.uniform(1.0, 10.0)
+        s += 2 * half_l + gap
 
 
-def _frontage(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float) -> None:
-    """Runs of fences or hedges along the lot line, where no building stands."""
+def _frontage(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float,
+              residential: bool = False) -> None:
+    """Runs of fences or hedges along the lot line (residential: along the sidewalk, before the gardens)."""
     rng = lay.rng
-    d = road.edge(side, SETBACK) + 0.5
-    p_fence, p_hedge = rng.uniform(0.1, 0.9), rng.uniform(0.1, 0.9) * (1.3 - urban)
+    d = road.edge(side, SIDEWALK) + 0.8 if residential else road.edge(side, SETBACK) + 0.5
+    if residential:
+        p_fence, p_hedge = rng.uniform(0.05, 0.3), rng.uniform(1.5, 4.0)
+    else:
+        p_fence, p_hedge = rng.uniform(0.1, 0.9), rng.uniform(0.1, 0.9) * (1.3 - urban)
     s = s_range[0]
     while s < s_range[1]:
         run = rng.uniform(6.0, 40.0)
@@ -158,15 +180,16 @@ def _frontage(lay: _Layout, road: Road, side: int, s_range: tuple[float, float],
         s += run
 
 
-def _street_furniture(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float) -> None:
+def _street_furniture(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float,
+                      residential: bool = False) -> None:
     """Street trees, lamp posts and signs near the kerb; bicycles and standing people on the sidewalk."""
     rng = lay.rng
     kerb = road.edge(side, PARKING)
     walk = road.sidewalk[side]
     zones = (SIDEWALK, SETBACK, LOT)
-    tree_gap = rng.uniform(5.0, 14.0)
+    tree_gap = rng.uniform(5.0, 9.0) if residential else rng.uniform(5.0, 14.0)
     lamp_gap = rng.uniform(12.0, 35.0)
-    street_trees = rng.random() < 0.75
+    street_trees = residential or rng.random() < 0.75
     for s in np.arange(s_range[0] + rng.uniform(0, 6), s_range[1] if street_trees else s_range[0], tree_gap):
         x, y, h = _side_pose(road, s + rng.normal(0, 0.5), side, kerb + max(0.7, 0.3 * walk) + rng.uniform(0, 0.3))
         if lay.claim(x, y, 0.0, 0.5, 0.5, zones):
@@ -232,12 +255,13 @@ def _greenery(lay: _Layout, lower: np.ndarray, upper: np.ndarray, urban: float) 
                 build(lay.placer(x, y, rng.uniform(0, 6.3)), rng)
 
 
-def _parked(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float) -> None:
+def _parked(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float,
+            residential: bool = False) -> None:
     """Cars (and the odd truck) in the parking lane, nose in the direction of traffic on their side."""
     rng = lay.rng
     if road.parking[side] <= 0:
         return
-    fill = rng.uniform(0.3, 0.95)
+    fill = rng.uniform(0.1, 0.5) if residential else rng.uniform(0.3, 0.95)
     d = road.half_width + road.parking[side] / 2
     s = s_range[0] + rng.uniform(0, 5)
     while s < s_range[1]:
@@ -323,16 +347,18 @@ def _moving(traffic: _Traffic, roads: list[Road], ego_s: tuple[float, float], ur
             next_id += 1
 
 
-def street_scene(rng: np.random.Generator, times: np.ndarray) -> Scene:
-    """A street scene for a sensor on a car driving along the main road during `times` (s)."""
-    urban = float(rng.beta(1.6, 1.3))
+def street_scene(rng: np.random.Generator, times: np.ndarray, residential: float = 0.0) -> Scene:
+    """A street scene for a sensor on a car driving along the main road during `times` (s); a residential
+    street (module doc) with probability `residential` (0: no extra draw, the same scenes as before)."""
+    home = residential > 0.0 and bool(rng.random() < residential)
+    urban = float(rng.uniform(0.5, 0.8)) if home else float(rng.beta(1.6, 1.3))
     duration = float(times[-1]) if len(times) else 0.0
     ego_speed = rng.uniform(3.0, 12.0) if rng.random() > 0.08 else 0.0
     travel = ego_speed * duration
     main = _main_path(rng, travel + 2 * MARGIN + 40)
     ego_s0 = MARGIN + 20
-    roads = [_road(rng, main, urban)]
-    roads += [_road(rng, p, urban) for p in _crossings(rng, main, ego_s0 - 10, ego_s0 + travel + 50, urban)]
+    roads = [_road(rng, main, urban, home)]
+    roads += [_road(rng, p, urban, home) for p in _crossings(rng, main, ego_s0 - 10, ego_s0 + travel + 50, urban)]
     main_road = roads[0]
     ego_offset = -0.5 * main_road.lane_width if main_road.two_way else 0.0
     ego_xy, ego_head = main.pose(ego_s0 + ego_speed * times, ego_offset)
@@ -349,10 +375,10 @@ def street_scene(rng: np.random.Generator, times: np.ndarray) -> Scene:
     for road in roads:
         s_range = (0.0, road.path.length)
         for side in (0, 1):
-            _parked(lay, road, side, s_range, urban)
-            _buildings(lay, road, side, s_range, urban)
-            _street_furniture(lay, road, side, s_range, urban)
-            _frontage(lay, road, side, s_range, urban)
+            _parked(lay, road, side, s_range, urban, home)
+            _buildings(lay, road, side, s_range, urban, home)
+            _street_furniture(lay, road, side, s_range, urban, home)
+            _frontage(lay, road, side, s_range, urban, home)
     _backfill(lay, roads, lower, upper, urban)
     _lot_parking(lay, lower, upper, urban)
     _greenery(lay, lower, upper, urban)

@@ -49,12 +49,14 @@ def velo_to_cam() -> np.ndarray:
 @dataclass(frozen=True)
 class SynthOptions:
     """preset: kitti or indoor; frames per sequence; gt_every: a ground-truth frame every n frames;
-    lidar: sensor (None = the preset's: HDL-64E-like outdoor, 32 beams indoor)."""
+    lidar: sensor (None = the preset's: HDL-64E-like outdoor, 32 beams indoor); residential: the share of
+    kitti streets drawn as residential ones (street.py; 0 writes the streets of before)."""
 
     preset: str = "kitti"
     frames: int = 50
     gt_every: int = 5
     lidar: LidarConfig | None = None
+    residential: float = 0.0
 
     def check(self) -> None:
         get_spec(self.preset)
@@ -62,6 +64,10 @@ class SynthOptions:
             raise SynthError(f"frames must be >= 1, got {self.frames}")
         if self.gt_every < 1:
             raise SynthError(f"gt_every must be >= 1, got {self.gt_every}")
+        if not 0.0 <= self.residential <= 1.0:
+            raise SynthError(f"residential is a share of the streets, in 0..1; got {self.residential}")
+        if self.residential > 0.0 and self.preset == "indoor":
+            raise SynthError("residential streets are a kitti-preset option; the indoor preset has rooms")
 
     @property
     def sensor(self) -> LidarConfig:
@@ -76,8 +82,8 @@ def frame_times(frames: int, rng: np.random.Generator) -> np.ndarray:
     return np.arange(frames) / HZ + jitter
 
 
-def make_scene(preset: str, rng: np.random.Generator, times: np.ndarray) -> Scene:
-    return room_scene(rng, times) if preset == "indoor" else street_scene(rng, times)
+def make_scene(preset: str, rng: np.random.Generator, times: np.ndarray, residential: float = 0.0) -> Scene:
+    return room_scene(rng, times) if preset == "indoor" else street_scene(rng, times, residential)
 
 
 def _progress(total: int, desc: str, enabled: bool):
@@ -92,7 +98,7 @@ def _write(folder: Path, opts: SynthOptions, seed: int, index: int, progress: bo
     root = np.random.SeedSequence([seed, index])
     scene_rng, time_rng = (np.random.default_rng(s) for s in root.spawn(2))
     times = frame_times(opts.frames, time_rng)
-    scene = make_scene(opts.preset, scene_rng, times)
+    scene = make_scene(opts.preset, scene_rng, times, opts.residential)
     cfg = opts.sensor
     z0 = spec.lower[2] + scene.mount - 1.0
     world = WorldObserved(spec.voxel_size, z0, int(np.ceil((spec.extent[2] + 2.0) / spec.voxel_size)))

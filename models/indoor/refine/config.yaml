@@ -16,7 +16,7 @@ model:
   head_channels: 4
   reach: 2
   prior: 4.0
-  threshold: 0.5
+  threshold: 0.55  # chosen after training on the validation cache (28-29) by IoU + mIoU; trained at 0.5 (model card)
   upstream:
     vae: 4ab4331d72c4a5fc1e751c3b7d1da1515b504953aa1f6cf633a9e393c55107b0
     structure: d36521fb565b870aa20bdd59850012eb040363a3561156a476706481371edff4
