@@ -21,37 +21,37 @@ model:
     vae: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
     structure: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
     latent: a91d98d76bea6ce75338eb61a501e6bd8d54ba2ce4c0b489625e8803c9d294ad
-    segment: 2be0d0e4818f6042f5b31792e1541e4ea371c3d0c800ec805b62c06ec8917a35
+    segment: 1c13b34ae601c30905d78491be9f378c9b2d176c38641f0fe6d535a5408a6648
   class_weights:
-  - 0.05909
-  - 0.07163
-  - 0.10407
+  - 0.06126
+  - 0.07595
+  - 0.11691
   - 1.0
-  - 0.08866
+  - 0.09175
   - 1.0
-  - 0.09807
-  - 0.10414
+  - 0.10438
+  - 0.11332
   - 1.0
-  - 0.06633
-  - 0.07367
-  - 0.06826
-  - 0.08662
-  - 0.07195
-  - 0.07834
-  - 0.06791
-  - 0.08019
-  - 0.06727
-  - 0.08793
-  - 0.10831
+  - 0.06972
+  - 0.07828
+  - 0.07172
+  - 0.0876
+  - 0.0753
+  - 0.08356
+  - 0.07026
+  - 0.0845
+  - 0.07063
+  - 0.09185
+  - 0.11504
 provenance:
-  steps: 3000
-  seed: 0
-  wall_time_s: 1459.5
+  steps: 2000
+  seed: 3
+  wall_time_s: 900.2
   world_size: 1
   device: cpu
   data:
     model: models/kitti
-    root: data/synth_kitti_more
+    root: data/synth_kitti_hdl64e_more
     train_sequences:
     - '30'
     - '31'
@@ -67,34 +67,20 @@ provenance:
     - '41'
     - '42'
     - '43'
+    val_sequences:
     - '44'
     - '45'
-    - '46'
-    - '47'
-    - '48'
-    - '49'
-    - '50'
-    - '51'
-    - '52'
-    - '53'
-    - '54'
-    - '55'
-    - '56'
-    - '57'
-    val_sequences:
-    - '58'
-    - '59'
-    cache: runs/refine_cache_kitti_more
-    val_cache: runs/refine_cache_kitti_more
+    cache: runs/refine_cache_kitti_hdl64e_more
+    val_cache: runs/refine_cache_kitti_hdl64e_more
     augment: true
     keep_weight: 0.05
     crop:
     - 128
     - 128
   train:
-    steps: 3000
+    steps: 2000
     batch_size: 2
-    lr: 0.002
+    lr: 0.001
     weight_decay: 0.01
     betas:
     - 0.9
@@ -109,12 +95,12 @@ provenance:
     eval_batches: 5
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-17T23:21:32Z'
+  date: '2026-12-18T02:37:57Z'
   init_from:
-    dir: models/kitti/refine
-    sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
-    steps: 6000
-    wall_time_s: 2534.7
+    dir: runs/refine_kitti_keep_shipped
+    sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
+    steps: 3000
+    wall_time_s: 1459.5
     data:
       model: models/kitti
       root: data/synth_kitti_more
@@ -153,11 +139,58 @@ provenance:
       cache: runs/refine_cache_kitti_more
       val_cache: runs/refine_cache_kitti_more
       augment: true
+      keep_weight: 0.05
       crop:
       - 128
       - 128
-    init_from: null
+    init_from:
+      dir: models/kitti/refine
+      sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+      steps: 6000
+      wall_time_s: 2534.7
+      data:
+        model: models/kitti
+        root: data/synth_kitti_more
+        train_sequences:
+        - '30'
+        - '31'
+        - '32'
+        - '33'
+        - '34'
+        - '35'
+        - '36'
+        - '37'
+        - '38'
+        - '39'
+        - '40'
+        - '41'
+        - '42'
+        - '43'
+        - '44'
+        - '45'
+        - '46'
+        - '47'
+        - '48'
+        - '49'
+        - '50'
+        - '51'
+        - '52'
+        - '53'
+        - '54'
+        - '55'
+        - '56'
+        - '57'
+        val_sequences:
+        - '58'
+        - '59'
+        cache: runs/refine_cache_kitti_more
+        val_cache: runs/refine_cache_kitti_more
+        augment: true
+        crop:
+        - 128
+        - 128
+      init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
+  sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706

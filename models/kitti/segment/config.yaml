@@ -17,49 +17,59 @@ model:
   - 1
   class_weights:
   - 1.0
-  - 0.09295
-  - 0.1382
+  - 0.086
+  - 0.12265
   - 1.0
+  - 0.12266
   - 1.0
+  - 0.11926
+  - 0.14868
   - 1.0
-  - 0.13694
-  - 0.17761
-  - 1.0
-  - 0.08449
-  - 0.09732
-  - 0.08886
-  - 0.20274
-  - 0.08721
-  - 0.09827
-  - 0.08925
-  - 0.10511
-  - 0.09373
-  - 0.12118
-  - 0.21086
+  - 0.078
+  - 0.09005
+  - 0.08093
+  - 0.20364
+  - 0.07951
+  - 0.09138
+  - 0.08029
+  - 0.09336
+  - 0.08158
+  - 0.10631
+  - 0.14142
 provenance:
-  steps: 1500
-  seed: 0
-  wall_time_s: 1974.3
+  steps: 900
+  seed: 3
+  wall_time_s: 893.6
   world_size: 1
   device: cpu
   data:
-    root: data/synth_kitti_train
+    root: data/synth_kitti_hdl64e_train
     train_sequences:
     - '00'
     - '01'
     - '02'
     - '03'
     - '04'
-    val_sequences:
     - '05'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    val_sequences:
+    - '28'
+    - '29'
     augment: true
     crop:
     - 128
     - 128
   train:
-    steps: 1500
+    steps: 900
     batch_size: 2
-    lr: 0.002
+    lr: 0.0005
     weight_decay: 0.01
     betas:
     - 0.9
@@ -72,10 +82,30 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 3
-  git_revision: 980b3674d29cff62666b571edb94f72c790097a6-dirty
+  git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-15T04:52:33Z'
+  date: '2026-12-18T01:13:27Z'
+  init_from:
+    dir: models/kitti/segment
+    sha256: 2be0d0e4818f6042f5b31792e1541e4ea371c3d0c800ec805b62c06ec8917a35
+    steps: 1500
+    wall_time_s: 1974.3
+    data:
+      root: data/synth_kitti_train
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      val_sequences:
+      - '05'
+      augment: true
+      crop:
+      - 128
+      - 128
+    init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 2be0d0e4818f6042f5b31792e1541e4ea371c3d0c800ec805b62c06ec8917a35
+  sha256: 1c13b34ae601c30905d78491be9f378c9b2d176c38641f0fe6d535a5408a6648
