@@ -57,9 +57,7 @@ def _residential_road(rng: np.random.Generator, path: Path) -> Road:
     return Road(path, 1, rng.uniform(2.8, 3.3), True, parking, sidewalk, setback, (SIDEWALK_ID, SIDEWALK_ID))
 
 
-def _road(rng: np.random.Generator, path: Path, urban: float, residential: bool = False) -> Road:
-    if residential:
-        return _residential_road(rng, path)
+def _road(rng: np.random.Generator, path: Path, urban: float) -> Road:
     lanes = int(rng.choice([1, 2], p=[0.7, 0.3]))
     two_way = rng.random() > 0.15
     lane_w = rng.uniform(2.9, 3.7)
@@ -135,7 +133,10 @@ def _side_pose(road: Road, s: float, side: int, d: float) -> tuple[float, float,
 def _buildings(lay: _Layout, road: Road, side: int, s_range: tuple[float, float], urban: float,
                residential: bool = False) -> None:
     rng = lay.rng
-    density = rng.uniform(0.85, 0.97) if residential else np.clip(0.3 + 0.7 * urban + rng.normal(0.0, 0.15), 0.15, 0.97)
+    if residential:
+        density = rng.uniform(0.85, 0.97)
+    else:
+        density = np.clip(0.3 + 0.7 * urban + rng.normal(0.0, 0.15), 0.15, 0.97)
     s = s_range[0] + rng.uniform(0, 10)
     front = road.edge(side, SETBACK) + 0.2
     while s < s_range[1]:
@@ -152,7 +153,12 @@ def _buildings(lay: _Layout, road: Road, side: int, s_range: tuple[float, float]
         cx, cy = x - np.sin(yaw) * half_d, y + np.cos(yaw) * half_d
         if rng.random() < density and lay.claim(cx, cy, yaw, half_l + 0.3, half_d + 0.3, (LOT,)):
             ob.building(lay.placer(x, y, yaw), rng, half_l, half_d, height)
-        gap = rng.uniform(0.5, 4.0) if residential else 0.0 if rng.random() < urban * 0.8 else rng.uniform(1.0, 10.0)
+        if residential:
+            gap = rng.uniform(0.5, 4.0)
+        elif rng.random() < urban * 0.8:
+            gap = 0.0
+        else:
+            gap = rng.uniform(1.0, 10.0)
         s += 2 * half_l + gap
 
 
@@ -350,15 +356,18 @@ def _moving(traffic: _Traffic, roads: list[Road], ego_s: tuple[float, float], ur
 def street_scene(rng: np.random.Generator, times: np.ndarray, residential: float = 0.0) -> Scene:
     """A street scene for a sensor on a car driving along the main road during `times` (s); a residential
     street (module doc) with probability `residential` (0: no extra draw, the same scenes as before)."""
-    home = residential > 0.0 and bool(rng.random() < residential)
-    urban = float(rng.uniform(0.5, 0.8)) if home else float(rng.beta(1.6, 1.3))
+    is_residential = residential > 0.0 and bool(rng.random() < residential)
+    urban = float(rng.uniform(0.5, 0.8)) if is_residential else float(rng.beta(1.6, 1.3))
     duration = float(times[-1]) if len(times) else 0.0
     ego_speed = rng.uniform(3.0, 12.0) if rng.random() > 0.08 else 0.0
     travel = ego_speed * duration
     main = _main_path(rng, travel + 2 * MARGIN + 40)
     ego_s0 = MARGIN + 20
-    roads = [_road(rng, main, urban, home)]
-    roads += [_road(rng, p, urban, home) for p in _crossings(rng, main, ego_s0 - 10, ego_s0 + travel + 50, urban)]
+    def road_along(path: Path) -> Road:
+        return _residential_road(rng, path) if is_residential else _road(rng, path, urban)
+
+    roads = [road_along(main)]
+    roads += [road_along(p) for p in _crossings(rng, main, ego_s0 - 10, ego_s0 + travel + 50, urban)]
     main_road = roads[0]
     ego_offset = -0.5 * main_road.lane_width if main_road.two_way else 0.0
     ego_xy, ego_head = main.pose(ego_s0 + ego_speed * times, ego_offset)
@@ -375,10 +384,10 @@ def street_scene(rng: np.random.Generator, times: np.ndarray, residential: float
     for road in roads:
         s_range = (0.0, road.path.length)
         for side in (0, 1):
-            _parked(lay, road, side, s_range, urban, home)
-            _buildings(lay, road, side, s_range, urban, home)
-            _street_furniture(lay, road, side, s_range, urban, home)
-            _frontage(lay, road, side, s_range, urban, home)
+            _parked(lay, road, side, s_range, urban, is_residential)
+            _buildings(lay, road, side, s_range, urban, is_residential)
+            _street_furniture(lay, road, side, s_range, urban, is_residential)
+            _frontage(lay, road, side, s_range, urban, is_residential)
     _backfill(lay, roads, lower, upper, urban)
     _lot_parking(lay, lower, upper, urban)
     _greenery(lay, lower, upper, urban)
