@@ -13,6 +13,7 @@ from rescoring import rescored
 
 from olsd_ros.bench import jobs as J
 from olsd_ros.bench.config import BenchConfigError, load_bench_config
+from olsd_ros.bench.report import merged_row
 from olsd_ros.bench.run import benchmark
 from olsd_ros.errors import OutputExistsError
 from olsd_ros.synth.writer import SynthOptions, synthesize
@@ -134,3 +135,33 @@ def test_extras_measured_once_and_tabulated(setup, first_run):
     assert cached.stat().st_mtime_ns == stamp
     md = (out / "bench.md").read_text()
     assert "## Generation: kitti" in md and "| olsd fast |" in md and "dense (untrained)" in md
+
+
+def test_real_windows_and_truth_check(setup, tmp_path):
+    """One group per accumulation window of the real sequence (the first is "real") and the truth check's groups;
+    against an accumulated truth the scan alone is exact (its points are in the truth) and recalls more than
+    against the voxel truth (the accumulated truth holds only what some scan hit)."""
+    path, tmp = setup
+    raw = yaml.safe_load(path.read_text())
+    seq = str(tmp / "data" / "sequences" / "00")
+    raw["real"] = {"scene": "kitti", "sequence": seq, "accumulate": [1, 0]}
+    raw["truth_check"] = {"scene": "kitti", "data": str(tmp / "data"), "sequences": ["00"], "accumulate": [1],
+                          "frames": 2}
+    cfg_path = tmp_path / "bench.yaml"
+    cfg_path.write_text(yaml.safe_dump(raw))
+    cfg = load_bench_config(cfg_path)
+    jobs = [j for j in J.plan(cfg, ("kitti",), {"kitti": False}) if j.scene != "kitti"]
+    groups = {j.scene for j in jobs}
+    assert groups == {"real", "real, accumulate 0", "truth check: voxel truth", "truth check: accumulate 1"}
+    assert all(j.args[-2:] == ("--accumulate", "1") for j in jobs if j.scene == "real")
+    scans = {j.scene: j for j in jobs if j.entry == "scan alone" and j.scene.startswith("truth check")}
+    out = tmp_path / "out"
+    for job in scans.values():
+        assert J.run_job(out, job, 1, 0)["rc"] == 0
+    voxel, acc = (merged_row(out, [scans[f"truth check: {g}"]]) for g in ("voxel truth", "accumulate 1"))
+    assert acc["frames"] == 2 and acc["precision"] == pytest.approx(1.0)
+    assert acc["recall"] > voxel["recall"] and acc["iou"] > voxel["iou"]
+    raw["real"]["accumulate"] = [1, -1]
+    cfg_path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(BenchConfigError, match="real.accumulate"):
+        load_bench_config(cfg_path)

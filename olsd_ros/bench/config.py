@@ -2,7 +2,9 @@
 
 A YAML file (olsd_ros/configs/bench.yaml) with `settings` (named olsd sampling settings), `scenes` (per scene:
 the model dir, its held-out data and generation references) and `real` (a SemanticKITTI sequence without voxel
-ground truth, scored against accumulated labeled scans). Relative paths are resolved against `root` (the
+ground truth, scored against accumulated labeled scans) and `truth_check` (held-out synthetic sequences scored
+both against their voxel truth and against truth accumulated as for the real sequence: how far the accumulated
+truth is from the truth). Relative paths are resolved against `root` (the
 folder `olsd bench` runs in). Every path is checked before anything runs.
 """
 
@@ -56,9 +58,24 @@ class Scene:
 
 @dataclass(frozen=True)
 class RealSequence:
+    """Scored against the labeled scans i-K..i+K for each K of `accumulate`; the first K is the headline group
+    ("real"), the others are groups "real, accumulate K"."""
+
     scene: str                      # which scene's models score it
     sequence: str
-    accumulate: int = 2
+    accumulate: tuple[int, ...] = (2,)
+
+
+@dataclass(frozen=True)
+class TruthCheck:
+    """Held-out synthetic sequences of `scene`'s preset (with labeled scans, poses and voxel truth), scored by the
+    default olsd row, the scan alone and the baseline against the voxel truth and against each accumulated truth."""
+
+    scene: str
+    data: str
+    sequences: tuple[str, ...]
+    accumulate: tuple[int, ...] = (2,)
+    frames: int | None = None       # scans per sequence scored against accumulated truth (None: all)
 
 
 @dataclass(frozen=True)
@@ -70,6 +87,7 @@ class BenchConfig:
     sweep_frames: int               # GT frames per sequence in the steps and samples sweeps
     scenes: tuple[Scene, ...]
     real: RealSequence | None
+    truth_check: TruthCheck | None = None
     samples_sweep: tuple[int, ...] = ()  # completions drawn per scan (the node's num_samples: uncertainty's cost)
     seed: int = 0
     threads: int = 2                # torch threads of each evaluation job (the cores of the machine)
@@ -111,6 +129,15 @@ def _scene(name: str, raw: Any, root: Path) -> Scene:
     return scene
 
 
+def _windows(raw: Any, where: str) -> tuple[int, ...]:
+    """`accumulate` of a real / truth_check mapping: one K or a list of them, each an int >= 0."""
+    value = raw.get("accumulate", 2) if isinstance(raw, dict) else 2
+    ks = tuple(value) if isinstance(value, list) else (value,)
+    if not ks or not all(isinstance(k, int) and not isinstance(k, bool) and k >= 0 for k in ks):
+        raise BenchConfigError(f"{where}.accumulate: expected K or a list of K (ints >= 0), got {value!r}")
+    return ks
+
+
 def load_bench_config(path: str | Path, root: str | Path = ".") -> BenchConfig:
     """Parse and check the YAML at `path` (relative data paths against `root`)."""
     path, root = Path(path), Path(root)
@@ -124,10 +151,14 @@ def load_bench_config(path: str | Path, root: str | Path = ".") -> BenchConfig:
         raise BenchConfigError(f"{path}: expected a mapping at the top level")
     settings = {k: _take(Setting, v, f"settings.{k}") for k, v in raw.get("settings", {}).items()}
     scenes = tuple(_scene(k, v, root) for k, v in raw.get("scenes", {}).items())
-    real = raw.get("real")
-    real = None if real is None else _take(RealSequence, real, "real", sequence=_resolve(real.get("sequence"), root))
-    rest = {k: v for k, v in raw.items() if k not in ("settings", "scenes", "real")}
-    cfg = _take(BenchConfig, rest, str(path), settings=settings, scenes=scenes, real=real,
+    real, check = raw.get("real"), raw.get("truth_check")
+    real = None if real is None else _take(RealSequence, real, "real", sequence=_resolve(real.get("sequence"), root),
+                                           accumulate=_windows(real, "real"))
+    check = None if check is None else _take(TruthCheck, check, "truth_check", data=_resolve(check.get("data"), root),
+                                             sequences=tuple(check.get("sequences", ())),
+                                             accumulate=_windows(check, "truth_check"))
+    rest = {k: v for k, v in raw.items() if k not in ("settings", "scenes", "real", "truth_check")}
+    cfg = _take(BenchConfig, rest, str(path), settings=settings, scenes=scenes, real=real, truth_check=check,
                 steps_sweep=tuple(rest.get("steps_sweep", ())), samples_sweep=tuple(rest.get("samples_sweep", ())))
     for name in (cfg.default, cfg.quality):
         if name not in cfg.settings:
@@ -155,6 +186,13 @@ def check_paths(cfg: BenchConfig, scenes: tuple[str, ...]) -> list[str]:
             notes.append(f"{s.name}: no {s.lmscnet}; the lmscnet baseline is skipped (olsd train lmscnet)")
     if cfg.real is not None and cfg.real.scene in scenes and not (Path(cfg.real.sequence) / "velodyne").is_dir():
         missing.append(f"real: {cfg.real.sequence} has no velodyne/ folder")
+    check = cfg.truth_check
+    if check is not None and check.scene in scenes:
+        for seq in check.sequences:
+            folder = Path(check.data) / "sequences" / seq
+            if not all((folder / sub).is_dir() for sub in ("velodyne", "labels", "voxels")):
+                missing.append(f"truth_check: {folder} with velodyne/, labels/ and voxels/ (make it: olsd synth "
+                               f"--preset {check.scene} ...)")
     if missing:
         raise BenchConfigError("the benchmark needs:\n  " + "\n  ".join(missing))
     return notes

@@ -101,7 +101,8 @@ def sweep_entries(cfg: BenchConfig, scene: Scene) -> dict[str, tuple[str, ...]]:
 
 
 def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool]) -> list[Job]:
-    """Every evaluation job of the chosen scenes (and of the real sequence if its scene is chosen)."""
+    """Every evaluation job of the chosen scenes (and of the real sequence and the truth check if their scene is
+    chosen)."""
     jobs = []
     for scene in (cfg.scene(n) for n in scenes):
         frames = () if scene.frames is None else ("--frames", str(scene.frames))
@@ -112,16 +113,49 @@ def plan(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool
                 for seq in scene.sequences:
                     jobs.append(Job(f"{scene.name}/{_slug(entry)}/{seq}", scene.name, scene.name, entry,
                                     str(Path(scene.data) / "sequences" / seq), (*args, *limit)))
+    jobs += _real_jobs(cfg, scenes, with_lmscnet) + _check_jobs(cfg, scenes, with_lmscnet)
+    return jobs
+
+
+REAL_ROWS = ("olsd {default}", "olsd {default}, no refine head", "scan alone", "lmscnet",
+             "oracle labels: olsd {default}+labels", "oracle labels: scan+labels")
+CHECK_ROWS = ("olsd {default}", "scan alone", "lmscnet")
+
+
+def _real_jobs(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool]) -> list[Job]:
+    """The real sequence's rows, one group per accumulation window K (the first one: "real")."""
     real = cfg.real
-    if real is not None and real.scene in scenes:
-        scene = cfg.scene(real.scene)
-        rows = scene_entries(cfg, scene, with_lmscnet[scene.name])
-        for entry in (f"olsd {cfg.default}", f"olsd {cfg.default}, no refine head", "scan alone", "lmscnet",
-                      f"oracle labels: olsd {cfg.default}+labels",
-                      "oracle labels: scan+labels"):
+    if real is None or real.scene not in scenes:
+        return []
+    scene = cfg.scene(real.scene)
+    rows = scene_entries(cfg, scene, with_lmscnet[scene.name])
+    jobs = []
+    for i, k in enumerate(real.accumulate):
+        group, prefix = ("real", "real") if i == 0 else (f"real, accumulate {k}", f"real_k{k}")
+        for entry in (r.format(default=cfg.default) for r in REAL_ROWS):
             if entry in rows:
-                jobs.append(Job(f"real/{_slug(entry)}", "real", scene.name, entry, real.sequence,
-                                (*rows[entry], "--accumulate", str(real.accumulate))))
+                jobs.append(Job(f"{prefix}/{_slug(entry)}", group, scene.name, entry, real.sequence,
+                                (*rows[entry], "--accumulate", str(k))))
+    return jobs
+
+
+def _check_jobs(cfg: BenchConfig, scenes: tuple[str, ...], with_lmscnet: dict[str, bool]) -> list[Job]:
+    """The truth check: its synthetic sequences scored against their voxel truth and each accumulated truth."""
+    check = cfg.truth_check
+    if check is None or check.scene not in scenes:
+        return []
+    rows = scene_entries(cfg, cfg.scene(check.scene), with_lmscnet[check.scene])
+    limit = () if check.frames is None else ("--frames", str(check.frames))
+    truths = [("truth check: voxel truth", "check_voxel", ())]
+    truths += [(f"truth check: accumulate {k}", f"check_k{k}", ("--accumulate", str(k), *limit))
+               for k in check.accumulate]
+    jobs = []
+    for group, prefix, extra in truths:
+        for entry in (r.format(default=cfg.default) for r in CHECK_ROWS):
+            if entry in rows:
+                for seq in check.sequences:
+                    jobs.append(Job(f"{prefix}/{_slug(entry)}/{seq}", group, check.scene, entry,
+                                    str(Path(check.data) / "sequences" / seq), (*rows[entry], *extra)))
     return jobs
 
 

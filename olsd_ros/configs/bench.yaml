@@ -24,4 +24,13 @@ scenes:
 real:
   scene: kitti
   sequence: ../shared/data/semantickitti_mini/sequences/00   # real HDL-64E scans, no voxel GT: accumulated
-  accumulate: 2
+  # K of the windows i-K..i+K: 9 takes all ten scans of the sample (the headline group "real"); 2 is the window
+  # of the benches before 2026-12-18 (group "real, accumulate 2"). The truth check below measures how far each
+  # is from the truth: the narrow window leaves most unseen surfaces out and rates the scan alone too high.
+  accumulate: [9, 2]
+truth_check:               # held-out synthetic streets of the real-like sensor: voxel truth vs accumulated truth
+  scene: kitti
+  data: data/synth_kitti_hdl64e_val   # olsd synth --preset kitti --sensor hdl64e_kitti --seed 900 --sequences 3 --frames 20 --gt-every 5
+  sequences: ["00", "01", "02"]
+  accumulate: [9, 2]
+  frames: 10               # scans per sequence scored against accumulated truth (the voxel truth: frames 0, 5, 10, 15)
