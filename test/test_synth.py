@@ -207,7 +207,7 @@ def test_ring32_sensor_preset_scans_32_rings(tmp_path):
     assert 0.7 * 32 * 120 < len(scan) <= 32 * 120
     rings = np.bincount(ring_of(scan[:, :3], lidar), minlength=32)
     assert len(rings) == 32 and (rings > 0).sum() >= 28  # every ring returns (the top ones may see sky)
-    assert set(SENSORS) == {"hdl64e", "hdl64e_kitti", "ring32", "indoor32"}
+    assert set(SENSORS) == {"hdl64e", "hdl64e_kitti", "ring32", "ring32_measured", "indoor32"}
     assert len(SENSORS["ring32"]().elevations) == 32
 
 

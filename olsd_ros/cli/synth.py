@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import argparse
 
-SENSOR_NAMES = ("hdl64e", "hdl64e_kitti", "ring32", "indoor32")  # olsd_ros.synth.lidar.SENSORS, without importing it
+# olsd_ros.synth.lidar.SENSORS, without importing it
+SENSOR_NAMES = ("hdl64e", "hdl64e_kitti", "ring32", "ring32_measured", "indoor32")
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -21,7 +22,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="the LiDAR (default: the preset's: hdl64e for kitti, indoor32 for indoor); hdl64e_kitti is "
                    "KITTI's HDL-64E as measured from the real sample (its beam table; missing returns from the car's "
                    "body and roof rack, dark and glancing surfaces, range); ring32 is a 32-ring sensor like the real "
-                   "driver message in ../shared/data/pointcloud2_real")
+                   "driver message in ../shared/data/pointcloud2_real, ring32_measured that sensor as measured "
+                   "from the message (its beam table, 1000 columns, its dropout)")
     p.add_argument("--residential", type=float, default=0.0, metavar="SHARE",
                    help="kitti: the share of streets drawn as residential ones (narrow two-way road, cars parked on "
                    "both sides, hedges and front gardens, street trees, rows of houses, like KITTI's); default 0")

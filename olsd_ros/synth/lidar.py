@@ -5,7 +5,8 @@ from top to bottom, azimuth from 0 (forward) counter-clockwise, which is also th
 points in the written scan (ring by ring, as in KITTI). Each primitive is tested only against
 the block of rays its bounding sphere can reach. Missing returns: a base dropout plus a far-and-dark term
 (`hdl64e`, `ring32`, `indoor32`, kept as they are for the data sets made with them), or a `ReturnModel` with
-the ego car's body, a roof-rack shadow, and range, dark and glancing surfaces (`hdl64e_kitti`).
+the ego car's body, a roof-rack shadow, and range, dark and glancing surfaces (`hdl64e_kitti`; `ring32_measured`
+has none of these: its base dropout alone).
 """
 
 from __future__ import annotations
@@ -191,10 +192,35 @@ def ring32(columns: int = 2000) -> LidarConfig:
     return LidarConfig(tuple(np.linspace(14.8, -15.7, 32).round(4)), columns, 0.3, 120.0, 0.015, 0.04)
 
 
-SENSORS = {"hdl64e": hdl64e, "hdl64e_kitti": hdl64e_kitti, "ring32": ring32, "indoor32": indoor_lidar}
+# The 32-ring sensor of the real driver message in ../shared/data/pointcloud2_real, measured by
+# olsd_ros.bench.ring_sensor; re-derive with
+#   olsd sim-vs-real --cloud ../shared/data/pointcloud2_real/dds_message.bin --ring-table
+# The message holds 1000 azimuths (0.36 deg) x 2 echoes x 32 rings; a ray with one echo is written twice, so a ray
+# counts once. ELEVATIONS: deg, top first, each ring's median elevation (about 0.98 deg apart, the lowest two 0.9).
+# Its missing rays lie in runs (6.9% of the rays, median run 10 rays: upper rings towards open sky); lone misses
+# between two returns are 0.32% of the rays: the dropout.
+RING32_ELEVATIONS = (
+    14.786, 13.784, 12.783, 11.791, 10.789, 9.797, 8.814, 7.822, 6.761, 5.791,
+    4.811, 3.851, 2.905, 1.928, 0.949, -0.010, -0.989, -1.979, -2.940, -3.919,
+    -4.885, -5.865, -6.843, -7.813, -8.814, -9.795, -10.786, -11.777, -12.767, -13.754,
+    -14.610, -15.596,
+)
+NO_STRUCTURED_LOSS = ReturnModel(far=0.0, dark=0.0, dark_albedo=1.0)
+
+
+def ring32_measured(columns: int = 1000) -> LidarConfig:
+    """The real driver message's 32-ring sensor as measured: its beam table, 1000 columns (0.36 deg), the nearest
+    and farthest returns of the message (0.07-125 m), 0.32% dropout and no other loss than rays that meet
+    nothing in range (the message's misses run together: none of its rays is lost ray by ray beyond that);
+    1.5 cm range noise (not measurable from one message)."""
+    return LidarConfig(RING32_ELEVATIONS, columns, 0.07, 125.0, 0.015, 0.0032, NO_STRUCTURED_LOSS)
+
+
+SENSORS = {"hdl64e": hdl64e, "hdl64e_kitti": hdl64e_kitti, "ring32": ring32, "ring32_measured": ring32_measured,
+           "indoor32": indoor_lidar}
 """`olsd synth --sensor` names: the HDL-64E-like sensor the kitti preset uses (evenly spaced beams, uniform
-dropout), KITTI's HDL-64E as measured from the real sample, a 32-ring sensor like the real driver message, the
-indoor preset's 32-beam sensor."""
+dropout), KITTI's HDL-64E as measured from the real sample, a 32-ring sensor like the real driver message (evenly
+spaced beams, 4% dropout), the same sensor as measured from that message, the indoor preset's 32-beam sensor."""
 
 
 @dataclass
