@@ -16,35 +16,63 @@ model:
   head_dilations:
   - 1
   class_weights:
-  - 0.05483
-  - 0.07532
-  - 0.11318
+  - 0.05205
+  - 0.07041
+  - 0.09847
   - 1.0
-  - 0.09039
+  - 0.08666
   - 1.0
-  - 0.10338
-  - 0.11202
+  - 0.09234
+  - 0.10296
   - 1.0
-  - 0.0697
-  - 0.07825
-  - 0.07164
-  - 0.08749
-  - 0.07488
-  - 0.08323
-  - 0.06962
-  - 0.08398
-  - 0.07058
-  - 0.0908
-  - 0.11363
+  - 0.06542
+  - 0.07188
+  - 0.06604
+  - 0.0846
+  - 0.06904
+  - 0.07916
+  - 0.06385
+  - 0.07648
+  - 0.06659
+  - 0.08356
+  - 0.10216
 provenance:
-  steps: 800
-  seed: 4
-  wall_time_s: 1076.4
+  steps: 3000
+  seed: 6
+  wall_time_s: 4163.5
   world_size: 1
   device: cpu
   data:
-    root: data/synth_kitti_hdl64e_more
+    root: data/synth_kitti_mix
     train_sequences:
+    - '00'
+    - '01'
+    - '02'
+    - '03'
+    - '04'
+    - '05'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
     - '30'
     - '31'
     - '32'
@@ -60,6 +88,8 @@ provenance:
     - '42'
     - '43'
     val_sequences:
+    - '28'
+    - '29'
     - '44'
     - '45'
     augment: true
@@ -67,7 +97,7 @@ provenance:
     - 128
     - 128
   train:
-    steps: 800
+    steps: 3000
     batch_size: 2
     lr: 0.0005
     weight_decay: 0.01
@@ -78,104 +108,90 @@ provenance:
     grad_clip: 1.0
     ema_decay: 0.99
     num_workers: 1
-    eval_every: 250
+    eval_every: 500
     ckpt_every: 100
     log_every: 20
-    eval_batches: 5
+    eval_batches: 10
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-18T02:38:27Z'
+  date: '2026-12-18T05:17:09Z'
   init_from:
-    dir: runs/lmscnet_kitti_hdl64e/model
-    sha256: de24f7fd78256374b70c17f14eba6413ad0dd2da7387beb64a6c32ce883e9614
-    steps: 3400
-    wall_time_s: 4270.6
+    dir: models/kitti/lmscnet
+    sha256: afd02649e9f56213ff14a23a228f9c83a32a4db988f5a2c9a341a25beb01181f
+    steps: 800
+    wall_time_s: 1076.4
     data:
-      root: data/synth_kitti_hdl64e_train
+      root: data/synth_kitti_hdl64e_more
       train_sequences:
-      - '00'
-      - '01'
-      - '02'
-      - '03'
-      - '04'
-      - '05'
-      - '06'
-      - '07'
-      - 08
-      - 09
-      - '10'
-      - '11'
-      - '12'
-      - '13'
-      - '14'
-      - '15'
-      - '16'
-      - '17'
-      - '18'
-      - '19'
-      - '20'
-      - '21'
-      - '22'
-      - '23'
-      - '24'
-      - '25'
-      - '26'
-      - '27'
+      - '30'
+      - '31'
+      - '32'
+      - '33'
+      - '34'
+      - '35'
+      - '36'
+      - '37'
+      - '38'
+      - '39'
+      - '40'
+      - '41'
+      - '42'
+      - '43'
       val_sequences:
-      - '28'
-      - '29'
+      - '44'
+      - '45'
       augment: true
       crop:
       - 128
       - 128
     init_from:
-      dir: models/kitti/lmscnet
-      sha256: 71cd1c3168214e514d150b4f4780293459de60c8d143a9ec23df24a0b1a34f0a
-      steps: 700
-      wall_time_s: 837.8
+      dir: runs/lmscnet_kitti_hdl64e/model
+      sha256: de24f7fd78256374b70c17f14eba6413ad0dd2da7387beb64a6c32ce883e9614
+      steps: 3400
+      wall_time_s: 4270.6
       data:
-        root: data/synth_kitti_more
+        root: data/synth_kitti_hdl64e_train
         train_sequences:
-        - '30'
-        - '31'
-        - '32'
-        - '33'
-        - '34'
-        - '35'
-        - '36'
-        - '37'
-        - '38'
-        - '39'
-        - '40'
-        - '41'
-        - '42'
-        - '43'
-        - '44'
-        - '45'
-        - '46'
-        - '47'
-        - '48'
-        - '49'
-        - '50'
-        - '51'
-        - '52'
-        - '53'
-        - '54'
-        - '55'
-        - '56'
-        - '57'
+        - '00'
+        - '01'
+        - '02'
+        - '03'
+        - '04'
+        - '05'
+        - '06'
+        - '07'
+        - 08
+        - 09
+        - '10'
+        - '11'
+        - '12'
+        - '13'
+        - '14'
+        - '15'
+        - '16'
+        - '17'
+        - '18'
+        - '19'
+        - '20'
+        - '21'
+        - '22'
+        - '23'
+        - '24'
+        - '25'
+        - '26'
+        - '27'
         val_sequences:
-        - '58'
-        - '59'
+        - '28'
+        - '29'
         augment: true
         crop:
         - 128
         - 128
       init_from:
         dir: models/kitti/lmscnet
-        sha256: 358934b9c42b5a9615168d7c10a6231dc14f05205b13be82c4ac07743f6768c3
-        steps: 2000
-        wall_time_s: 3533.0
+        sha256: 71cd1c3168214e514d150b4f4780293459de60c8d143a9ec23df24a0b1a34f0a
+        steps: 700
+        wall_time_s: 837.8
         data:
           root: data/synth_kitti_more
           train_sequences:
@@ -216,52 +232,52 @@ provenance:
           - 128
         init_from:
           dir: models/kitti/lmscnet
-          sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
+          sha256: 358934b9c42b5a9615168d7c10a6231dc14f05205b13be82c4ac07743f6768c3
           steps: 2000
-          wall_time_s: 3050.6
+          wall_time_s: 3533.0
           data:
-            root: data/synth_kitti_train
+            root: data/synth_kitti_more
             train_sequences:
-            - '00'
-            - '01'
-            - '02'
-            - '03'
-            - '04'
-            - '06'
-            - '07'
-            - 08
-            - 09
-            - '10'
-            - '11'
-            - '12'
-            - '13'
-            - '14'
-            - '15'
-            - '16'
-            - '17'
-            - '18'
-            - '19'
-            - '20'
-            - '21'
-            - '22'
-            - '23'
-            - '24'
-            - '25'
-            - '26'
-            - '27'
-            - '28'
-            - '29'
+            - '30'
+            - '31'
+            - '32'
+            - '33'
+            - '34'
+            - '35'
+            - '36'
+            - '37'
+            - '38'
+            - '39'
+            - '40'
+            - '41'
+            - '42'
+            - '43'
+            - '44'
+            - '45'
+            - '46'
+            - '47'
+            - '48'
+            - '49'
+            - '50'
+            - '51'
+            - '52'
+            - '53'
+            - '54'
+            - '55'
+            - '56'
+            - '57'
             val_sequences:
-            - '05'
+            - '58'
+            - '59'
             augment: true
             crop:
             - 128
             - 128
           init_from:
             dir: models/kitti/lmscnet
-            sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
-            steps: 1500
-            wall_time_s: 1903.7
+            sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
+            steps: 2000
+            wall_time_s: 3050.6
             data:
               root: data/synth_kitti_train
               train_sequences:
@@ -270,6 +286,30 @@ provenance:
               - '02'
               - '03'
               - '04'
+              - '06'
+              - '07'
+              - 08
+              - 09
+              - '10'
+              - '11'
+              - '12'
+              - '13'
+              - '14'
+              - '15'
+              - '16'
+              - '17'
+              - '18'
+              - '19'
+              - '20'
+              - '21'
+              - '22'
+              - '23'
+              - '24'
+              - '25'
+              - '26'
+              - '27'
+              - '28'
+              - '29'
               val_sequences:
               - '05'
               augment: true
@@ -278,9 +318,9 @@ provenance:
               - 128
             init_from:
               dir: models/kitti/lmscnet
-              sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+              sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
               steps: 1500
-              wall_time_s: 1807.4
+              wall_time_s: 1903.7
               data:
                 root: data/synth_kitti_train
                 train_sequences:
@@ -297,9 +337,9 @@ provenance:
                 - 128
               init_from:
                 dir: models/kitti/lmscnet
-                sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
-                steps: 1600
-                wall_time_s: 1149.0
+                sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+                steps: 1500
+                wall_time_s: 1807.4
                 data:
                   root: data/synth_kitti_train
                   train_sequences:
@@ -314,8 +354,27 @@ provenance:
                   crop:
                   - 128
                   - 128
-                init_from: null
+                init_from:
+                  dir: models/kitti/lmscnet
+                  sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+                  steps: 1600
+                  wall_time_s: 1149.0
+                  data:
+                    root: data/synth_kitti_train
+                    train_sequences:
+                    - '00'
+                    - '01'
+                    - '02'
+                    - '03'
+                    - '04'
+                    val_sequences:
+                    - '05'
+                    augment: true
+                    crop:
+                    - 128
+                    - 128
+                  init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: afd02649e9f56213ff14a23a228f9c83a32a4db988f5a2c9a341a25beb01181f
+  sha256: cc7e943233b82156a2a1feedc2dbbb24d718972a0f5bd1b2db61730a8055828c

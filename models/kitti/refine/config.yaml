@@ -16,43 +16,71 @@ model:
   head_channels: 4
   reach: 2
   prior: 4.0
-  threshold: 0.5
+  threshold: 0.45  # chosen after training on the validation cache (28-29, 44-45) by IoU + mIoU; trained at 0.5 (model card)
   upstream:
     vae: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
     structure: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
     latent: a91d98d76bea6ce75338eb61a501e6bd8d54ba2ce4c0b489625e8803c9d294ad
     segment: 1c13b34ae601c30905d78491be9f378c9b2d176c38641f0fe6d535a5408a6648
   class_weights:
-  - 0.06126
-  - 0.07595
-  - 0.11691
+  - 0.05744
+  - 0.07102
+  - 0.10086
   - 1.0
-  - 0.09175
+  - 0.08895
   - 1.0
-  - 0.10438
-  - 0.11332
+  - 0.09316
+  - 0.10397
   - 1.0
-  - 0.06972
-  - 0.07828
-  - 0.07172
-  - 0.0876
-  - 0.0753
-  - 0.08356
-  - 0.07026
-  - 0.0845
-  - 0.07063
-  - 0.09185
-  - 0.11504
+  - 0.06546
+  - 0.07192
+  - 0.06612
+  - 0.08467
+  - 0.0696
+  - 0.07951
+  - 0.06444
+  - 0.07695
+  - 0.06665
+  - 0.08469
+  - 0.10299
 provenance:
-  steps: 2000
-  seed: 3
-  wall_time_s: 900.2
+  steps: 6000
+  seed: 5
+  wall_time_s: 2836.9
   world_size: 1
   device: cpu
   data:
     model: models/kitti
-    root: data/synth_kitti_hdl64e_more
+    root: data/synth_kitti_mix
     train_sequences:
+    - '00'
+    - '01'
+    - '02'
+    - '03'
+    - '04'
+    - '05'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
     - '30'
     - '31'
     - '32'
@@ -68,17 +96,19 @@ provenance:
     - '42'
     - '43'
     val_sequences:
+    - '28'
+    - '29'
     - '44'
     - '45'
-    cache: runs/refine_cache_kitti_hdl64e_more
-    val_cache: runs/refine_cache_kitti_hdl64e_more
+    cache: runs/refine_cache_kitti_mix
+    val_cache: runs/refine_cache_kitti_mix
     augment: true
     keep_weight: 0.05
     crop:
     - 128
     - 128
   train:
-    steps: 2000
+    steps: 6000
     batch_size: 2
     lr: 0.001
     weight_decay: 0.01
@@ -89,21 +119,21 @@ provenance:
     grad_clip: 1.0
     ema_decay: 0.99
     num_workers: 0
-    eval_every: 250
+    eval_every: 500
     ckpt_every: 100
     log_every: 20
-    eval_batches: 5
+    eval_batches: 10
   git_revision: unknown
   torch: 2.13.0+cpu
-  date: '2026-12-18T02:37:57Z'
+  date: '2026-12-18T05:00:08Z'
   init_from:
-    dir: runs/refine_kitti_keep_shipped
-    sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
-    steps: 3000
-    wall_time_s: 1459.5
+    dir: models/kitti/refine
+    sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
+    steps: 2000
+    wall_time_s: 900.2
     data:
       model: models/kitti
-      root: data/synth_kitti_more
+      root: data/synth_kitti_hdl64e_more
       train_sequences:
       - '30'
       - '31'
@@ -119,35 +149,21 @@ provenance:
       - '41'
       - '42'
       - '43'
+      val_sequences:
       - '44'
       - '45'
-      - '46'
-      - '47'
-      - '48'
-      - '49'
-      - '50'
-      - '51'
-      - '52'
-      - '53'
-      - '54'
-      - '55'
-      - '56'
-      - '57'
-      val_sequences:
-      - '58'
-      - '59'
-      cache: runs/refine_cache_kitti_more
-      val_cache: runs/refine_cache_kitti_more
+      cache: runs/refine_cache_kitti_hdl64e_more
+      val_cache: runs/refine_cache_kitti_hdl64e_more
       augment: true
       keep_weight: 0.05
       crop:
       - 128
       - 128
     init_from:
-      dir: models/kitti/refine
-      sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
-      steps: 6000
-      wall_time_s: 2534.7
+      dir: runs/refine_kitti_keep_shipped
+      sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
+      steps: 3000
+      wall_time_s: 1459.5
       data:
         model: models/kitti
         root: data/synth_kitti_more
@@ -186,11 +202,58 @@ provenance:
         cache: runs/refine_cache_kitti_more
         val_cache: runs/refine_cache_kitti_more
         augment: true
+        keep_weight: 0.05
         crop:
         - 128
         - 128
-      init_from: null
+      init_from:
+        dir: models/kitti/refine
+        sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+        steps: 6000
+        wall_time_s: 2534.7
+        data:
+          model: models/kitti
+          root: data/synth_kitti_more
+          train_sequences:
+          - '30'
+          - '31'
+          - '32'
+          - '33'
+          - '34'
+          - '35'
+          - '36'
+          - '37'
+          - '38'
+          - '39'
+          - '40'
+          - '41'
+          - '42'
+          - '43'
+          - '44'
+          - '45'
+          - '46'
+          - '47'
+          - '48'
+          - '49'
+          - '50'
+          - '51'
+          - '52'
+          - '53'
+          - '54'
+          - '55'
+          - '56'
+          - '57'
+          val_sequences:
+          - '58'
+          - '59'
+          cache: runs/refine_cache_kitti_more
+          val_cache: runs/refine_cache_kitti_more
+          augment: true
+          crop:
+          - 128
+          - 128
+        init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
+  sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
