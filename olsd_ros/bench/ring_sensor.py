@@ -54,12 +54,11 @@ def read_cloud(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     A dual-return driver writes two echoes per ray and repeats the one echo of a ray that has only one (the
     message in ../shared: 1000 azimuths x 2 echoes x 32 rings, 95.6% of the pairs identical): repeats are
     dropped, so a ray counts once."""
-    from rosbags.typesys import Stores, get_typestore
-
     from olsd_ros.data import pointcloud2 as pc2
+    from olsd_ros.data.rosbag_messages import typestore
 
     try:
-        msg = get_typestore(Stores.ROS2_JAZZY).deserialize_cdr(Path(path).read_bytes(), "sensor_msgs/msg/PointCloud2")
+        msg = typestore().deserialize_cdr(Path(path).read_bytes(), "sensor_msgs/msg/PointCloud2")
     except FileNotFoundError:
         raise DataFormatError(f"{path}: no such file (give one CDR-serialized sensor_msgs/PointCloud2)") from None
     except Exception as exc:  # rosbags raises several kinds on a payload that is not a PointCloud2
@@ -83,12 +82,8 @@ def measure(name: str, scans: list[tuple[np.ndarray, np.ndarray]], beams: int, c
     """RingStats of scans given as (xyz [N, 3], ring [N]) of a `beams` x `columns` sensor."""
     if not scans:
         raise DataFormatError(f"{name}: no scans to measure")
-    elev = [[] for _ in range(beams)]
-    cover, lone, runs, lengths, points, ranges = [], [], [], [], [], []
+    cover, lone, runs, lengths, points = [], [], [], [], []
     for xyz, ring in scans:
-        e = np.degrees(np.arctan2(xyz[:, 2], np.hypot(xyz[:, 0], xyz[:, 1])))
-        for b in range(beams):
-            elev[b].append(e[ring == b])
         coverage, gaps = _scan_gaps(xyz, ring, beams)
         rays = np.rint(gaps)
         cover.append(coverage)
@@ -96,13 +91,14 @@ def measure(name: str, scans: list[tuple[np.ndarray, np.ndarray]], beams: int, c
         runs.append(float(rays[rays >= 2].sum()) / (beams * columns))
         lengths.append(rays[rays >= 2])
         points.append(len(xyz))
-        ranges.append(np.linalg.norm(xyz, axis=1))
-    elevations = np.array([np.median(np.concatenate(e)) if sum(map(len, e)) else np.nan for e in elev])
+    xyz, ring = (np.concatenate(parts) for parts in zip(*scans, strict=True))
+    elev = np.degrees(np.arctan2(xyz[:, 2], np.hypot(xyz[:, 0], xyz[:, 1])))
+    elevations = np.array([np.median(elev[ring == b]) if (ring == b).any() else np.nan for b in range(beams)])
     run_lengths = np.concatenate(lengths)
     return RingStats(name, len(scans), float(np.median(points)), elevations, np.mean(cover, axis=0),
                      float(np.median(lone)), float(np.median(runs)),
                      float(np.median(run_lengths)) if len(run_lengths) else 0.0,
-                     np.percentile(np.concatenate(ranges), RANGE_PCT))
+                     np.percentile(np.linalg.norm(xyz, axis=1), RANGE_PCT))
 
 
 def synthetic_scans(sequences: list[Path], lidar: LidarConfig, limit: int) -> list[tuple[np.ndarray, np.ndarray]]:

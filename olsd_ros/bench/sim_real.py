@@ -202,7 +202,10 @@ def class_distance(a: dict[str, float], b: dict[str, float]) -> float:
     return 0.5 * sum(abs(a.get(k, 0.0) - b.get(k, 0.0)) for k in set(a) | set(b))
 
 
-def _groups(synthetic: list[Path] | list[list[Path]], labels: list[str] | None) -> list[tuple[str, list[Path]]]:
+def label_groups(synthetic: list[Path] | list[list[Path]],
+                 labels: list[str] | None) -> list[tuple[str, list[Path]]]:
+    """(label, sequences) per synthetic group; default labels synthetic / synthetic 1, 2, ...; DataFormatError
+    unless the labels are distinct, one per group and not the result's own keys."""
     groups = [list(g) for g in synthetic] if synthetic and isinstance(synthetic[0], list | tuple) else [synthetic]
     if labels is None:
         labels = ["synthetic"] if len(groups) == 1 else [f"synthetic {k + 1}" for k in range(len(groups))]
@@ -217,7 +220,7 @@ def compare(real: list[Path], synthetic: list[Path] | list[list[Path]], out: Pat
     list of groups with `labels`, default "synthetic" / "synthetic 1", ...); writes OUT/sim_vs_real.json,
     sim_vs_real.png, missing.png and bev.png; returns {"sensor": ..., name: summary, ...}."""
     lidar = lidar or hdl64e_kitti()
-    groups = _groups(synthetic, labels)
+    groups = label_groups(synthetic, labels)
     sides = [side_stats("real", real, lidar, limit)] + [side_stats(n, g, lidar, limit) for n, g in groups]
     result = {"sensor": {"beams": len(lidar.elevations), "columns": lidar.columns},
               **{s.name: _summary(s) for s in sides}}

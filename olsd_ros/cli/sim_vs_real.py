@@ -50,6 +50,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _ring_sensor(args: argparse.Namespace) -> int:
     from olsd_ros.bench import ring_sensor as rs
+    from olsd_ros.bench.sim_real import label_groups
     from olsd_ros.errors import DataFormatError
     from olsd_ros.synth.lidar import ring32_measured
 
@@ -60,11 +61,7 @@ def _ring_sensor(args: argparse.Namespace) -> int:
         return 0
     if not args.synthetic or args.out is None:
         raise DataFormatError("give --synthetic SEQ... and --out DIR (or --ring-table)")
-    labels = args.label or [f"synthetic {i + 1}" if len(args.synthetic) > 1 else "synthetic"
-                            for i in range(len(args.synthetic))]
-    if len(labels) != len(args.synthetic):
-        raise DataFormatError(f"give one --label per --synthetic group ({len(args.synthetic)}), got {len(labels)}")
-    result = rs.compare(args.cloud, list(zip(labels, args.synthetic, strict=True)), lidar, args.out, args.scans)
+    result = rs.compare(args.cloud, label_groups(args.synthetic, args.label), lidar, args.out, args.scans)
     print(rs.markdown(result))
     print(f"\nfigure: {args.out / 'ring_sensor.png'}")
     return 0
