@@ -16,6 +16,7 @@ completion_node:
     use_labels: true           # use the cloud's integer `label` field (raw taxonomy ids) when it has one
     seed: 0                    # 0..2^31-1 sampler seed
     max_range: 0.0             # m; drop points farther from the sensor; 0 = no limit
+    min_range: 0.0             # m; drop points nearer to the sensor (the robot's own body); 0 = keep all
     frame_id: ""               # output frame; "" = the input cloud's frame
     publish_markers: true      # ~/semantic_markers, only while subscribed
     marker_rate_hz: 1.0        # (0, 100] most marker arrays per second

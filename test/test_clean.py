@@ -17,7 +17,8 @@ def test_clean_points_keeps_finite_points_in_range_and_counts_the_rest():
     np.testing.assert_array_equal(clean.keep, [True, False, False, False, True, False])
     np.testing.assert_array_equal(clean.xyz, [[1.0, 0, 0], [3.0, 4.0, 0.0]])
     assert (clean.non_finite, clean.out_of_range) == (2, 2)
-    assert clean.notes() == ["dropped 2 non-finite points", "dropped 2 points beyond max_range or at the sensor"]
+    assert clean.notes() == ["dropped 2 non-finite points",
+                             "dropped 2 points beyond max_range, within min_range or at the sensor"]
     assert clean_points(pts, 0.0).keep.sum() == 3  # max_range 0: no limit (the node's convention)
     assert clean_points(pts, np.inf).keep.sum() == 3
     np.testing.assert_array_equal(clean_points(pts, 0.0, z_limits=(-0.5, 0.5)).keep,
@@ -36,6 +37,18 @@ def test_clean_points_refuses_scans_with_nothing_usable(points, reason):
     with pytest.raises(ScanError) as info:
         clean_points(points, 80.0)
     assert info.value.reason == reason
+
+
+def test_min_range_drops_the_near_returns_of_the_robot_body():
+    pts = np.array([[0.5, 0, 0], [0.0, 1.1, 0.0], [1.3, 0, 0], [0, 0, 0], [5.0, 0, 0]])
+    clean = clean_points(pts, 0.0, min_range=1.2)
+    np.testing.assert_array_equal(clean.keep, [False, False, True, False, True])
+    assert clean.out_of_range == 3
+    np.testing.assert_array_equal(usable(pts, 0.0, 1.2), clean.keep)
+    assert clean_points(pts, 0.0).keep.sum() == 4  # min_range 0: only the origin placeholder goes
+    with pytest.raises(ScanError, match="within min_range 10.0 m") as info:
+        clean_points(pts, 0.0, min_range=10.0)
+    assert info.value.reason == OUT_OF_RANGE
 
 
 def test_usable_is_the_mask_clean_points_keeps():

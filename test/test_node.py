@@ -174,6 +174,7 @@ def test_diagnostics_levels_and_latency_keys():
     ("scene", "mars", "one of indoor, kitti"), ("device", "tpu", "auto, cpu, cuda"),
     ("mask_mode", "all", "occupied, tristate"), ("structure_steps", -1, ">= 0"), ("latent_steps", 5000, "<= 1000"),
     ("seed", -1, ">= 0"), ("max_range", -1.0, ">= 0.0"), ("max_range", float("nan"), "nan"),
+    ("min_range", -0.5, ">= 0.0"),
     ("marker_rate_hz", 0.0, "> 0.0"), ("use_labels", "yes", "must be a bool"), ("structure_steps", 2.5, "int"),
 ])
 def test_validation_rejects_bad_values_with_a_reason(name, value, words):
@@ -245,6 +246,9 @@ def test_prepare_maps_raw_labels_and_filters_range():
     assert scan.labels.dtype == np.uint8 and (scan.labels == 9).all() and len(scan.labels) == len(scan.points)
     unlabeled = prepare(ros_cloud(valid_cloud(labels=raw)), KITTI, use_labels=False, max_range=0.0, frame_override="x")
     assert unlabeled.labels is None and len(unlabeled.points) == 50 and unlabeled.frame_id == "x"
+    body = prepare(ros_cloud(valid_cloud(labels=raw)), KITTI, use_labels=True, max_range=0.0, min_range=15.0)
+    rng = np.linalg.norm(body.points, axis=1)
+    assert 0 < len(body.points) < 50 and (rng > 15).all() and len(body.labels) == len(body.points)
 
 
 def _truncated() -> pc2.PointCloud:
@@ -435,6 +439,10 @@ def test_runtime_parameter_changes_are_validated(harness):
     harness.send_until(ros_cloud(valid_cloud(), "velodyne", 301), lambda: harness.answer(301) is not None)
     call = harness.pipeline.calls[-1]
     assert call["max_range"] == 120.0 and call["guidance"] == 2.0 and call["refine"] is False
+    full = call["n"]
+    assert node.set_parameters([Parameter("min_range", value=15.0)])[0].successful
+    harness.send_until(ros_cloud(valid_cloud(), "velodyne", 302), lambda: harness.answer(302) is not None)
+    assert 0 < harness.pipeline.calls[-1]["n"] < full  # the near returns (the robot's body) never reach the pipeline
 
 
 def test_reset_clears_outputs_and_counters(harness):

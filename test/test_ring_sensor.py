@@ -23,6 +23,17 @@ def test_measured_table_is_the_messages(real_cloud_path):
     np.testing.assert_allclose(s.elevations, RING32_ELEVATIONS, atol=1e-3)
     assert s.lone < 0.01 and s.runs > 0.03  # its misses run together
     assert s.turn_returned[:8].mean() < s.turn_returned[-8:].mean()  # upper rings see open sky
+    assert 0.3 < s.near < 0.6 and 0.3 < s.near_turn < 0.8  # the platform: close returns over part of the turn
+    assert s.far_range_pct[2] > s.range_pct[2]
+
+
+def test_near_field_counts_a_body_around_part_of_the_turn():
+    az = np.radians(np.arange(0.0, 360.0, 1.0))
+    ring = np.where(az < np.pi, 1.0, 10.0)  # half the turn at 1 m (a body), half at 10 m
+    xyz = np.c_[ring * np.cos(az), ring * np.sin(az), np.zeros_like(az)]
+    near, turn, far = rs.near_field(xyz)
+    assert near == pytest.approx(0.5) and turn == pytest.approx(0.5, abs=0.03)
+    np.testing.assert_allclose(far, 10.0)
 
 
 def test_a_scan_of_the_preset_measures_like_its_table(tmp_path):

@@ -129,6 +129,31 @@ def test_residential_streets_are_greener_and_closer_built():
         assert near_r < 20.0 < near  # a row of houses along the sidewalk
 
 
+def test_yards_are_close_paved_and_open_to_the_sky():
+    """A yard (--yard): the robot's sensor 0.5-1.3 m up in a paved courtyard, walls a few metres away, sky above
+    the upper rings; the yard share draws nothing when 0, so the streets of before stay as they were."""
+    from olsd_ros.synth.lidar import ring32_measured
+
+    times = np.arange(20) / 10.0
+    for seed in range(3):
+        scene = writer.make_scene("kitti", np.random.default_rng(seed), times, yard=1.0)
+        assert 0.5 <= scene.mount <= 1.3
+        rng = np.random.default_rng(seed)
+        scans = [cast(scene, t, ring32_measured(columns=360), rng) for t in (0.0, float(times[-1]))]
+        for scan in scans:
+            r = np.linalg.norm(scan.points[:, :3], axis=1)
+            assert np.median(r) < 10.0  # close range (a street: 10 m)
+            ground = np.isin(scan.label, (44, 48, 49, 72))
+            assert abs(np.median(scan.points[ground, 2]) + scene.mount) < 0.1
+            solid = ~np.isin(scan.label, (40, 44, 48, 49, 60, 72))
+            assert r[solid].min() > 0.5  # the robot drives clear of everything, and stays in the yard
+            assert len(scan.points) < 0.97 * 32 * 360  # open sky: the upper rings miss
+    for seed in range(2):
+        street = street_scene(np.random.default_rng(seed), times)
+        same = writer.make_scene("kitti", np.random.default_rng(seed), times, yard=0.0)
+        np.testing.assert_array_equal(street.static.center, same.static.center)
+
+
 def _digest(scan: Scan) -> str:
     return hashlib.sha256(scan.points.tobytes() + scan.label.tobytes() + scan.instance.tobytes()).hexdigest()
 
@@ -165,7 +190,8 @@ def test_indoor_preset(tmp_path):
 @pytest.mark.parametrize("argv", [["--preset", "outdoor"], ["--frames", "0"], ["--sequences", "0"],
                                   ["--seed", "-1"], ["--gt-every", "0"],
                                   ["--first", "99", "--sequences", "2"], ["--first", "-1"],
-                                  ["--residential", "1.5"], ["--preset", "indoor", "--residential", "0.5"]])
+                                  ["--residential", "1.5"], ["--preset", "indoor", "--residential", "0.5"],
+                                  ["--yard", "-0.1"], ["--preset", "indoor", "--yard", "0.5"]])
 def test_bad_arguments_are_reported(tmp_path, argv, capsys):
     assert main(["synth", "--out", str(tmp_path), "--no-progress", *argv]) == 2
     assert "error" in capsys.readouterr().err

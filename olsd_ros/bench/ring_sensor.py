@@ -10,7 +10,9 @@ Both sides are measured the same way, from the points that returned: each point'
 a ring's neighbouring points, which give its missing rays. A gap of one ray is a lone miss (random dropout); a
 longer gap is a run (nothing within range in that direction: sky, open space; or a whole dark or glossy
 surface). Per ring: the median elevation, the share of its turn that returned; per scan: points, lone-miss and
-run shares of the rays, the range distribution.
+run shares of the rays, the range distribution, and the near field: the share of returns within NEAR_M of the
+sensor and the share of the turn (10-degree sectors) where most returns are that near (the platform the sensor
+sits on, or a person or wall at arm's length), with the range distribution of the returns beyond it.
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ from olsd_ros.synth.lidar import LidarConfig
 
 NO_RETURN = 1e-3  # m: a driver writes the rays that returned nothing at the origin
 RANGE_PCT = (5, 25, 50, 75, 95)
+NEAR_M = 1.5  # m: a return this near is the sensor's own platform or something at arm's length
+SECTOR_DEG = 10.0
 
 
 @dataclass(frozen=True)
@@ -46,6 +50,21 @@ class RingStats:
     runs: float                 # share of the rays missing in runs of two or more
     run_median: float           # rays in a run, median over runs
     range_pct: np.ndarray       # [len(RANGE_PCT)] m
+    near: float                 # share of the returns within NEAR_M
+    near_turn: float            # share of the SECTOR_DEG sectors where more than half the returns are within NEAR_M
+    far_range_pct: np.ndarray   # [len(RANGE_PCT)] m, of the returns beyond NEAR_M
+
+
+def near_field(xyz: np.ndarray) -> tuple[float, float, np.ndarray]:
+    """(share of the points xyz [N, 3] within NEAR_M, share of the turn mostly that near, range percentiles of
+    the points beyond NEAR_M [len(RANGE_PCT)] m)."""
+    rng = np.linalg.norm(xyz, axis=1)
+    near = rng < NEAR_M
+    sector = np.floor(np.degrees(azimuth(xyz)) / SECTOR_DEG).astype(np.int64) % int(360 / SECTOR_DEG)
+    count = np.bincount(sector, minlength=int(360 / SECTOR_DEG))
+    near_count = np.bincount(sector, weights=near, minlength=len(count))
+    far = np.percentile(rng[~near], RANGE_PCT) if (~near).any() else np.full(len(RANGE_PCT), np.nan)
+    return float(near.mean()), float(np.mean(near_count > 0.5 * np.maximum(count, 1))), far
 
 
 def read_cloud(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
@@ -95,10 +114,13 @@ def measure(name: str, scans: list[tuple[np.ndarray, np.ndarray]], beams: int, c
     elev = np.degrees(np.arctan2(xyz[:, 2], np.hypot(xyz[:, 0], xyz[:, 1])))
     elevations = np.array([np.median(elev[ring == b]) if (ring == b).any() else np.nan for b in range(beams)])
     run_lengths = np.concatenate(lengths)
+    near = [near_field(x) for x, _ in scans]
     return RingStats(name, len(scans), float(np.median(points)), elevations, np.mean(cover, axis=0),
                      float(np.median(lone)), float(np.median(runs)),
                      float(np.median(run_lengths)) if len(run_lengths) else 0.0,
-                     np.percentile(np.linalg.norm(xyz, axis=1), RANGE_PCT))
+                     np.percentile(np.linalg.norm(xyz, axis=1), RANGE_PCT),
+                     float(np.median([n[0] for n in near])), float(np.median([n[1] for n in near])),
+                     np.nanmedian([n[2] for n in near], axis=0))
 
 
 def synthetic_scans(sequences: list[Path], lidar: LidarConfig, limit: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -119,6 +141,8 @@ def summary(s: RingStats) -> dict[str, Any]:
             "turn_returned_lowest8": float(s.turn_returned[-8:].mean()),
             "lone_missing_share": s.lone, "run_missing_share": s.runs, "run_median_rays": s.run_median,
             "range_pct_m": {str(p): float(v) for p, v in zip(RANGE_PCT, s.range_pct, strict=True)},
+            "near_share": s.near, "near_turn": s.near_turn,
+            "far_range_pct_m": {str(p): float(v) for p, v in zip(RANGE_PCT, s.far_range_pct, strict=True)},
             "elevations_deg": [round(float(v), 3) for v in s.elevations],
             "turn_returned_per_ring": [round(float(v), 3) for v in s.turn_returned]}
 
@@ -163,12 +187,17 @@ def markdown(result: dict[str, Any]) -> str:
             ("... the lowest 8 rings", "turn_returned_lowest8", "{:.1%}"),
             ("rays missing alone (gap of one ray)", "lone_missing_share", "{:.2%}"),
             ("rays missing in runs (two or more)", "run_missing_share", "{:.1%}"),
-            ("rays in a run (median)", "run_median_rays", "{:.0f}")]
+            ("rays in a run (median)", "run_median_rays", "{:.0f}"),
+            (f"returns within {NEAR_M} m", "near_share", "{:.1%}"),
+            (f"share of the turn where most returns are within {NEAR_M} m", "near_turn", "{:.0%}")]
     lines = ["| | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
     lines += [f"| {t} | " + " | ".join(fmt.format(result[n][k]) for n in names) + " |" for t, k, fmt in rows]
     for p in RANGE_PCT:
         lines.append(f"| range, {p}th percentile (m) | "
                      + " | ".join(f"{result[n]['range_pct_m'][str(p)]:.1f}" for n in names) + " |")
+    lines.append(f"| range beyond {NEAR_M} m, " + " / ".join(f"{p}" for p in RANGE_PCT) + "th percentile (m) | "
+                 + " | ".join(" / ".join(f"{result[n]['far_range_pct_m'][str(p)]:.1f}" for p in RANGE_PCT)
+                              for n in names) + " |")
     return "\n".join(lines)
 
 

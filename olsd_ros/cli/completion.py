@@ -37,6 +37,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     c.add_argument("--labels", help="point labels .label (raw ids) to anchor the semantics")
     c.add_argument("--mask-mode", choices=MASK_MODES, default=COMPLETION_MASK_MODE)
     c.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
+    c.add_argument("--min-range", type=float, default=0.0,
+                   help="drop points nearer than this (m): returns from the robot's own body (0: keep all)")
     add_conditioning_args(c)
     _common(c, COMPLETION_STEPS)
     c.set_defaults(func=run_complete)
@@ -79,6 +81,8 @@ def _write(args: argparse.Namespace, pipeline: CompletionPipeline, result: Compl
 
 
 def run_complete(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from olsd_ros.data import semantickitti as sk
     from olsd_ros.pipeline import CompletionPipeline
 
@@ -87,6 +91,9 @@ def run_complete(args: argparse.Namespace) -> int:
     labels = None
     if args.labels:
         labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
+    if args.min_range > 0:
+        far = ~(np.linalg.norm(scan[:, :3], axis=1) <= args.min_range)  # NaN rows stay for the pipeline's count
+        scan, labels = scan[far], None if labels is None else labels[far]
     opts = SamplingOptions(args.structure_steps, args.latent_steps, args.mask_mode, _repaint(args), args.seed,
                            args.samples, args.conditioning, args.guidance, args.min_seen)
     result = pipeline.complete(scan[:, :3], labels, opts, max_range=args.max_range, segment=not args.no_segment,

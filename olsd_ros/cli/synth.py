@@ -27,6 +27,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--residential", type=float, default=0.0, metavar="SHARE",
                    help="kitti: the share of streets drawn as residential ones (narrow two-way road, cars parked on "
                    "both sides, hedges and front gardens, street trees, rows of houses, like KITTI's); default 0")
+    p.add_argument("--yard", type=float, default=0.0, metavar="SHARE",
+                   help="kitti: the share of scenes drawn as yards (a courtyard 6-18 m across closed by buildings, "
+                   "walls and fences, crossed slowly by a small robot with its sensor 0.5-1.3 m up: close range "
+                   "under open sky, like the real 32-ring message); default 0")
     p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
     p.add_argument("--overwrite", action="store_true", help="replace sequences that already exist")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -39,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
 
     lidar = SENSORS[args.sensor]() if args.sensor else None
     opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every, lidar=lidar,
-                        residential=args.residential)
+                        residential=args.residential, yard=args.yard)
     folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress,
                          args.first)
     for folder in folders:

@@ -244,7 +244,8 @@ class CompletionNode(Node):
     def _process(self, job: Job) -> None:
         settings, start = self.settings, time.perf_counter()
         try:
-            scan = prepare(job.msg, self.spec, settings.use_labels, settings.max_range, settings.frame_id)
+            scan = prepare(job.msg, self.spec, settings.use_labels, settings.max_range, settings.frame_id,
+                           settings.min_range)
             read_ms = (time.perf_counter() - start) * 1e3
             if scan.warning:
                 self._warn(scan.warning)

@@ -79,6 +79,8 @@ PARAMS: tuple[ParamSpec, ...] = (
               low=0, high=MAX_SEED),
     ParamSpec("max_range", 0.0, "drop points farther than this from the sensor (m); 0 = no limit",
               low=0.0, high=1000.0),
+    ParamSpec("min_range", 0.0, "drop points nearer than this to the sensor (m): returns from the robot's own "
+              "body, mast or cage, which would be pinned as occupied; 0 = keep all", low=0.0, high=100.0),
     ParamSpec("frame_id", "", "frame of the outputs; empty = the frame of the input cloud (a cloud naming "
               "another frame is then relabelled, with a warning)"),
     ParamSpec("publish_markers", True, "publish ~/semantic_markers (only while someone subscribes)"),
@@ -126,6 +128,7 @@ class Settings:
     use_labels: bool
     seed: int
     max_range: float
+    min_range: float
     frame_id: str
     publish_markers: bool
     marker_rate_hz: float

@@ -62,9 +62,9 @@ def _decode(msg: Any, use_labels: bool) -> pc2.Points:
         raise Rejected(MALFORMED, str(exc)) from None
 
 
-def _filter(points: pc2.Points, spec: SceneSpec, max_range: float) -> pc2.Points:
+def _filter(points: pc2.Points, spec: SceneSpec, max_range: float, min_range: float) -> pc2.Points:
     try:
-        clean = clean_points(points.xyz, max_range, source="the cloud")
+        clean = clean_points(points.xyz, max_range, source="the cloud", min_range=min_range)
     except ScanError as exc:
         raise Rejected(exc.reason, str(exc)) from None
     kept = pc2.Points(clean.xyz.astype(np.float32), None, None if points.label is None else points.label[clean.keep])
@@ -104,10 +104,12 @@ def output_frame(cloud_frame: str, frame_override: str) -> tuple[str, str]:
     return cloud_frame, ""
 
 
-def prepare(msg: Any, spec: SceneSpec, use_labels: bool, max_range: float, frame_override: str = "") -> ScanInput:
-    """Decode, filter and check `msg` (a PointCloud2 with a header); `Rejected` if it cannot be completed."""
+def prepare(msg: Any, spec: SceneSpec, use_labels: bool, max_range: float, frame_override: str = "",
+            min_range: float = 0.0) -> ScanInput:
+    """Decode, filter and check `msg` (a PointCloud2 with a header); `Rejected` if it cannot be completed.
+    Points within `min_range` m of the sensor (the robot's own body) and beyond `max_range` (> 0) are dropped."""
     frame_id, warning = output_frame(msg.header.frame_id, frame_override)
-    points = _filter(_decode(msg, use_labels), spec, max_range)
+    points = _filter(_decode(msg, use_labels), spec, max_range, min_range)
     labels = None
     if use_labels and points.label is not None:
         try:

@@ -24,6 +24,7 @@ from olsd_ros.synth.scene import Scene
 from olsd_ros.synth.street import street_scene
 from olsd_ros.synth.truth import frame_truth
 from olsd_ros.synth.visibility import WorldObserved, frame_visibility
+from olsd_ros.synth.yard import yard_scene
 
 HZ = 10.0
 
@@ -50,13 +51,15 @@ def velo_to_cam() -> np.ndarray:
 class SynthOptions:
     """preset: kitti or indoor; frames per sequence; gt_every: a ground-truth frame every n frames;
     lidar: sensor (None = the preset's: HDL-64E-like outdoor, 32 beams indoor); residential: the share of
-    kitti streets drawn as residential ones (street.py; 0 writes the streets of before)."""
+    kitti streets drawn as residential ones (street.py; 0 writes the streets of before); yard: the share of
+    kitti scenes drawn as yards crossed by a small robot (yard.py; drawn first, 0: no draw)."""
 
     preset: str = "kitti"
     frames: int = 50
     gt_every: int = 5
     lidar: LidarConfig | None = None
     residential: float = 0.0
+    yard: float = 0.0
 
     def check(self) -> None:
         get_spec(self.preset)
@@ -66,8 +69,10 @@ class SynthOptions:
             raise SynthError(f"gt_every must be >= 1, got {self.gt_every}")
         if not 0.0 <= self.residential <= 1.0:
             raise SynthError(f"residential is a share of the streets, in 0..1; got {self.residential}")
-        if self.residential > 0.0 and self.preset == "indoor":
-            raise SynthError("residential streets are a kitti-preset option; the indoor preset has rooms")
+        if not 0.0 <= self.yard <= 1.0:
+            raise SynthError(f"yard is a share of the scenes, in 0..1; got {self.yard}")
+        if (self.residential > 0.0 or self.yard > 0.0) and self.preset == "indoor":
+            raise SynthError("residential streets and yards are kitti-preset options; the indoor preset has rooms")
 
     @property
     def sensor(self) -> LidarConfig:
@@ -82,8 +87,13 @@ def frame_times(frames: int, rng: np.random.Generator) -> np.ndarray:
     return np.arange(frames) / HZ + jitter
 
 
-def make_scene(preset: str, rng: np.random.Generator, times: np.ndarray, residential: float = 0.0) -> Scene:
-    return room_scene(rng, times) if preset == "indoor" else street_scene(rng, times, residential)
+def make_scene(preset: str, rng: np.random.Generator, times: np.ndarray, residential: float = 0.0,
+               yard: float = 0.0) -> Scene:
+    if preset == "indoor":
+        return room_scene(rng, times)
+    if yard > 0.0 and rng.random() < yard:
+        return yard_scene(rng, times)
+    return street_scene(rng, times, residential)
 
 
 def _progress(total: int, desc: str, enabled: bool):
@@ -98,7 +108,7 @@ def _write(folder: Path, opts: SynthOptions, seed: int, index: int, progress: bo
     root = np.random.SeedSequence([seed, index])
     scene_rng, time_rng = (np.random.default_rng(s) for s in root.spawn(2))
     times = frame_times(opts.frames, time_rng)
-    scene = make_scene(opts.preset, scene_rng, times, opts.residential)
+    scene = make_scene(opts.preset, scene_rng, times, opts.residential, opts.yard)
     cfg = opts.sensor
     z0 = spec.lower[2] + scene.mount - 1.0
     world = WorldObserved(spec.voxel_size, z0, int(np.ceil((spec.extent[2] + 2.0) / spec.voxel_size)))
