@@ -123,7 +123,7 @@ def test_cli_complete_generate_extend(models, kitti_seq, tmp_path):
     assert main(["complete", str(tmp_path / "missing.bin"), "--model", str(models), "--out", str(out)]) == 2
 
 
-def test_cli_complete_min_range_drops_the_platform(models, kitti_seq, tmp_path, monkeypatch):
+def test_cli_complete_min_range_drops_the_platform(models, kitti_seq, tmp_path, monkeypatch, capsys):
     seen = []
     original = CompletionPipeline.complete
 
@@ -135,6 +135,7 @@ def test_cli_complete_min_range_drops_the_platform(models, kitti_seq, tmp_path, 
     scan = kitti_seq / "velodyne" / "000000.bin"
     assert main(["complete", str(scan), "--labels", str(kitti_seq / "labels" / "000000.label"), "--model",
                  str(models), "--out", str(tmp_path / "c.label"), "--min-range", "8"]) == 0
+    assert "within --min-range 8.0 m" in capsys.readouterr().out
     points, labels = seen[-1]
     assert (np.linalg.norm(points, axis=1) > 8).all() and len(labels) == len(points)
     assert (np.linalg.norm(sk.read_scan(scan)[:, :3], axis=1) <= 8).any()  # there were near points to drop

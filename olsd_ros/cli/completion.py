@@ -91,13 +91,14 @@ def run_complete(args: argparse.Namespace) -> int:
     labels = None
     if args.labels:
         labels = pipeline.spec.taxonomy.to_learning(sk.read_point_labels(args.labels, len(scan)), args.labels)
-    if args.min_range > 0:
-        far = ~(np.linalg.norm(scan[:, :3], axis=1) <= args.min_range)  # NaN rows stay for the pipeline's count
-        scan, labels = scan[far], None if labels is None else labels[far]
+    near = np.linalg.norm(scan[:, :3], axis=1) <= args.min_range if args.min_range > 0 else np.zeros(len(scan), bool)
+    scan, labels = scan[~near], None if labels is None else labels[~near]  # NaN rows stay for the pipeline's count
     opts = SamplingOptions(args.structure_steps, args.latent_steps, args.mask_mode, _repaint(args), args.seed,
                            args.samples, args.conditioning, args.guidance, args.min_seen)
     result = pipeline.complete(scan[:, :3], labels, opts, max_range=args.max_range, segment=not args.no_segment,
                                refine=not args.no_refine)
+    if near.any():
+        result.notes.insert(0, f"dropped {int(near.sum())} points within --min-range {args.min_range} m")
     return _write(args, pipeline, result, "completion")
 
 
