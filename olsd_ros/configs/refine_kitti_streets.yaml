@@ -1,4 +1,5 @@
-# The shipped kitti refinement head (refine_kitti_mix.yaml) continued on the completions of the stage 1 continued on
+# Not shipped (models/kitti/README.md: it lost 0.7 mIoU on validation). The shipped kitti refinement head
+# (refine_kitti_mix.yaml) continued on the completions of the stage 1 continued on
 # 53 streets (structure_kitti_streets.yaml), on the head's streets that stage 1 did not see:
 #   mkdir -p runs/kitti_streets && cp -r models/kitti/* runs/kitti_streets/ && rm -r runs/kitti_streets/structure && \
 #     cp -r runs/structure_kitti_streets/model runs/kitti_streets/structure     # (the trainer's export)

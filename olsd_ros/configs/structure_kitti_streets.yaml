@@ -1,3 +1,5 @@
+# Not shipped (models/kitti/README.md: coarse IoU 0.565 -> 0.593 on validation, but the refinement head on its
+# completions gained nothing, 66.2 / 22.4 before and at best 66.1 / 22.3 after). Kept as the record of the run.
 # The shipped stage 1 (structure_kitti_cond_more.yaml, 30 streets) continued on 53 streets of both sensors and the
 # residential preset (issue 11: the true coarse structure adds 2.2 IoU; 14 streets of one sensor overfit):
 #   olsd train structure --config olsd_ros/configs/structure_kitti_streets.yaml --init-from models/kitti/structure

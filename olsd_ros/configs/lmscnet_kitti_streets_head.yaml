@@ -1,0 +1,34 @@
+# The LMSCNet-style baseline (lmscnet_kitti_streets.yaml) continued on the refinement head's pairs of
+# refine_kitti_streets.yaml, beside the head's training and for at least its wall clock (cache build included):
+#   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_streets_head.yaml --init-from runs/lmscnet_kitti_streets/model
+# Data: data/synth_kitti_mix of lmscnet_kitti_mix.yaml (train: residential 15-27 and real-like 38-43; val 28-29, 44-45).
+stage: lmscnet
+spec: kitti
+seed: 8
+device: auto
+threads: 1
+out: runs/lmscnet_kitti_streets_head
+data:
+  root: data/synth_kitti_mix
+  train_sequences: ["15", "16", "17", "18", "19", "20", "21", "22", "23", "24", "25", "26", "27", "38", "39", "40", "41", "42", "43"]
+  val_sequences: ["28", "29", "44", "45"]
+  augment: true
+  crop: [128, 128]                # random crops for training (a quarter of the scene); evaluation: whole scenes
+model:
+  channels: [16, 32, 48, 64]      # 2D U-Net over the BEV (256x256, 32 height channels in): 256, 128, 64, 32
+  groups: 8
+  head_channels: 4                # features per voxel of the 3D head
+  head_dilations: [1]             # one residual 3x3x3 conv per entry
+train:
+  steps: 1400
+  batch_size: 2
+  lr: 0.0005
+  weight_decay: 0.01
+  warmup_steps: 50
+  grad_clip: 1.0
+  ema_decay: 0.99
+  num_workers: 1
+  eval_every: 500
+  ckpt_every: 100
+  log_every: 20
+  eval_batches: 10
