@@ -443,6 +443,7 @@ def test_runtime_parameter_changes_are_validated(harness):
     assert node.set_parameters([Parameter("min_range", value=15.0)])[0].successful
     harness.send_until(ros_cloud(valid_cloud(), "velodyne", 302), lambda: harness.answer(302) is not None)
     assert 0 < harness.pipeline.calls[-1]["n"] < full  # the near returns (the robot's body) never reach the pipeline
+    assert node.set_parameters([Parameter("min_range", value=0.0)])[0].successful  # the harness is shared
 
 
 def test_reset_clears_outputs_and_counters(harness):
