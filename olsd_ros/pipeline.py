@@ -60,7 +60,8 @@ class Completion:
     (IGNORE where hit without a label); uncertainty: float32 [X, Y, Z] share of samples disagreeing with the
     per-voxel majority (None for one sample); split_grid: bool [32, 32, 16] stage 1's structure;
     visibility: uint8 [X, Y, Z] the scan's fine tri-state {UNKNOWN, FREE, OCCUPIED} that was applied (None:
-    nothing observed)."""
+    nothing observed); evidence: uint8 [X, Y, Z, 2] the decoder's confidence of the first sample
+    (GraphVAE.to_evidence; None unless asked for or read by the refinement head)."""
 
     grid: np.ndarray
     observed: np.ndarray
@@ -69,6 +70,7 @@ class Completion:
     uncertainty: np.ndarray | None = None
     notes: list[str] = field(default_factory=list)
     visibility: np.ndarray | None = None
+    evidence: np.ndarray | None = None
 
 
 class _Timer:
@@ -170,18 +172,22 @@ class CompletionPipeline:
         return torch.Generator(device=self.device).manual_seed(seed)
 
     # ---- stages --------------------------------------------------------------------------------
-    def _decode(self, graphs: OctreeGraphs, z: torch.Tensor) -> torch.Tensor:
+    def _decode(self, graphs: OctreeGraphs, z: torch.Tensor,
+                evidence: bool = False) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """(grids uint8 [S, X, Y, Z], the decoder's evidence uint8 [S, X, Y, Z, 2] or None unless `evidence`)."""
         decoded = self.vae.decode(z, graphs, known_depth=LATENT_DEPTH)
-        b = graphs.octree.batch_size
-        return self.vae.to_grid(decoded, (b, *self.spec.grid))
+        shape = (graphs.octree.batch_size, *self.spec.grid)
+        return self.vae.to_grid(decoded, shape), self.vae.to_evidence(decoded, shape) if evidence else None
 
     def _run(self, state: np.ndarray | None, known_grid: np.ndarray | None, opts: SamplingOptions,
              timer: _Timer, features: np.ndarray | None = None, fine: np.ndarray | None = None,
-             cells: np.ndarray | None = None) -> tuple[torch.Tensor, torch.Tensor]:
-        """(grids uint8 [S, X, Y, Z], split grids bool [S, 32, 32, 16]) given a coarse tri-state (None: nothing
-        known), a known semantic grid for the latent blending (None: no semantics known) and the scan features
-        float32 [K, 32, 32, 16] of a learned conditioning; fine: the scan's fine tri-state (for opts.min_seen);
-        cells: the stage-2 scan condition float32 [K2, 32, 32, 16] (None: none)."""
+             cells: np.ndarray | None = None,
+             evidence: bool = False) -> tuple[torch.Tensor, torch.Tensor | None, torch.Tensor]:
+        """(grids uint8 [S, X, Y, Z], their decoder evidence or None (_decode), split grids bool [S, 32, 32, 16])
+        given a coarse tri-state (None: nothing known), a known semantic grid for the latent blending (None: no
+        semantics known) and the scan features float32 [K, 32, 32, 16] of a learned conditioning; fine: the
+        scan's fine tri-state (for opts.min_seen); cells: the stage-2 scan condition float32 [K2, 32, 32, 16]
+        (None: none)."""
         gen = self._generator(opts.seed)
         mode = self.conditioning(opts.conditioning)
         with timer("structure"):
@@ -198,13 +204,15 @@ class CompletionPipeline:
                 if state is not None:  # a cell holding a hit is occupied, whatever the model says
                     split = split | torch.from_numpy(state == carving.OCCUPIED).to(split.device)
         tri = state if state is not None and opts.mask_mode == "tristate" else None
-        return self._semantics(split, known_grid, tri, opts, timer, gen, fine, cells), split
+        return (*self._semantics(split, known_grid, tri, opts, timer, gen, fine, cells, evidence), split)
 
     def _semantics(self, split: torch.Tensor, known_grid: np.ndarray | None, coarse_state: np.ndarray | None,
                    opts: SamplingOptions, timer: _Timer, gen: torch.Generator,
-                   fine: np.ndarray | None = None, cells: np.ndarray | None = None) -> torch.Tensor:
-        """Stage 2 and decoding on split grids bool [S, 32, 32, 16] -> uint8 grids [S, X, Y, Z]; stage 2 takes
-        the scan condition `cells` and / or blends known_grid's latents as `opts.conditioning` says."""
+                   fine: np.ndarray | None = None, cells: np.ndarray | None = None,
+                   evidence: bool = False) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """Stage 2 and decoding on split grids bool [S, 32, 32, 16] -> uint8 grids [S, X, Y, Z] and their
+        evidence (_decode); stage 2 takes the scan condition `cells` and / or blends known_grid's latents as
+        `opts.conditioning` says."""
         s = split.shape[0]
         mode = self.latent_conditioning(opts.conditioning)
         cond = None
@@ -222,7 +230,7 @@ class CompletionPipeline:
                 x_ref, mask = known_latents(self.vae, grid, graphs, state, seen, opts.min_seen)
                 z = self.latent.complete(graphs, x_ref, mask, opts.latent_steps, opts.repaint, gen, cells=cond)
         with timer("decode"), torch.no_grad():
-            return self._decode(graphs, z)
+            return self._decode(graphs, z, evidence)
 
     def _finish(self, grids: torch.Tensor, split: torch.Tensor, observed: np.ndarray, timer: _Timer,
                 notes: list[str], t0: float) -> Completion:
@@ -246,7 +254,7 @@ class CompletionPipeline:
     @torch.no_grad()
     def complete(self, points: np.ndarray, labels: np.ndarray | None = None, opts: SamplingOptions = DEFAULT_OPTIONS,
                  *, max_range: float = 80.0, keep_observed: bool = True, structure: np.ndarray | None = None,
-                 segment: bool = True, refine: bool = True) -> Completion:
+                 segment: bool = True, refine: bool = True, evidence: bool = False) -> Completion:
         """Complete a scan: points float [N, >=3] (sensor frame, m), labels uint8 [N] learning ids or None.
 
         opts: how to sample (SamplingOptions). Stage 1 is conditioned on the scan's coarse evidence and / or
@@ -265,7 +273,8 @@ class CompletionPipeline:
         (else stage 2 completes it). A scan with no point inside the volume degrades to generation (and says so
         in `notes`).
         structure: bool [32, 32, 16] a given coarse occupancy (e.g. the ground truth's, the paper's semantic
-        completion protocol) replaces stage 1.
+        completion protocol) replaces stage 1. evidence: also return the decoder's evidence (`Completion.evidence`;
+        always computed for a refinement head that reads it).
         """
         t0, notes = time.perf_counter(), []
         opts = self._resolve_steps(opts, notes)
@@ -298,7 +307,7 @@ class CompletionPipeline:
             features = scan_features(pts, self.spec, max_range, carved) if featured else None
         if not (observed > 0).any():
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
-            grids, split = self._run(None, None, opts, timer)
+            grids, _, split = self._run(None, None, opts, timer)
             return self._finish(grids, split, observed, timer, notes, t0)
         if labels is None and segment and self.segmenter is not None:
             with timer("segment"):
@@ -307,17 +316,21 @@ class CompletionPipeline:
         known = observed if ((observed > 0) & (observed != IGNORE)).any() else None
         with timer("carve"):
             cells = cell_condition(features, known, self.spec) if latent_cond else None
+        refine = refine and self.refiner is not None
+        evidence = evidence or (refine and self.refiner.head.evidence > 0)
         if structure is None:
-            grids, split = self._run(state, known, opts, timer, features if learned else None, fine, cells)
+            grids, decoded, split = self._run(state, known, opts, timer, features if learned else None, fine, cells,
+                                              evidence)
         else:
             split = torch.from_numpy(self._checked_structure(structure))[None].expand(opts.num_samples, -1, -1, -1)
-            grids = self._semantics(split, known, None, opts, timer, self._generator(opts.seed), fine, cells)
+            grids, decoded = self._semantics(split, known, None, opts, timer, self._generator(opts.seed), fine,
+                                             cells, evidence)
         if keep_observed:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)
-            if refine and self.refiner is not None:
+            if refine:
                 with timer("refine"):
-                    grids = self.refiner.apply(grids, fine)
+                    grids = self.refiner.apply(grids, fine, decoded)
                     if structure is not None:  # a given structure bounds the output (the hits aside)
                         inside = torch.from_numpy(vz.cell_voxels(structure, self.spec)).to(grids.device)
                         grids = torch.where(inside, grids, 0)
@@ -325,6 +338,7 @@ class CompletionPipeline:
                         grids = enforce_observation(grids, fine, known if labels is not None else None)
         result = self._finish(grids, split, observed, timer, notes, t0)
         result.visibility = fine
+        result.evidence = None if decoded is None else decoded[0].cpu().numpy()
         return result
 
     @torch.no_grad()
@@ -334,7 +348,7 @@ class CompletionPipeline:
         t0, timer, notes = time.perf_counter(), _Timer(self.device), []
         opts = self._resolve_steps(SamplingOptions(structure_steps, latent_steps, seed=seed, num_samples=num_samples),
                                    notes)
-        grids, split = self._run(None, None, opts, timer)
+        grids, _, split = self._run(None, None, opts, timer)
         return self._finish(grids, split, np.zeros(self.spec.grid, dtype=np.uint8), timer, notes, t0)
 
     @torch.no_grad()
@@ -359,7 +373,7 @@ class CompletionPipeline:
         notes = [f"shifted by {shift} voxels along x"]
         opts = self._resolve_steps(SamplingOptions(structure_steps, latent_steps, "tristate", repaint, seed,
                                                    num_samples, conditioning="blend"), notes)
-        grids, split = self._run(state, known, opts, timer)
+        grids, _, split = self._run(state, known, opts, timer)
         fine = np.where(known == 0, carving.FREE, np.where(known == IGNORE, carving.UNKNOWN, carving.OCCUPIED))
         fine = fine.astype(np.uint8)
         fine[scene.shape[0] - shift:] = carving.UNKNOWN

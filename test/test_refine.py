@@ -1,6 +1,8 @@
 """The refinement head: an untrained head returns the completion, the loss reads only voxels the scan did not
 carve, a short run learns a systematic correction, the head never breaks the observation law in the pipeline,
-and a head trained on other upstream models (or its cache) is refused with a message saying what to do."""
+a head grown to read the decoder's evidence starts as the head it grew from and learns from that evidence,
+and a head trained on other upstream models (or its cache, or a cache without the evidence it reads) is refused
+with a message saying what to do."""
 
 import shutil
 
@@ -123,6 +125,50 @@ def test_a_short_run_learns_a_systematic_correction():
     assert car_recall() > 0.9
 
 
+def test_head_grown_to_read_evidence_starts_as_the_head_it_grew_from():
+    torch.manual_seed(0)
+    old = RefineHead(8, 20, channels=(4, 8), groups=4)
+    with torch.no_grad():
+        for w in old.parameters():
+            w.add_(0.3 * torch.randn_like(w))  # a "trained" head, not the identity start
+    new = RefineHead(8, 20, channels=(4, 8), groups=4, evidence=2)
+    missing, unexpected = new.load_state_dict(old.state_dict(), strict=False)
+    assert not unexpected and set(missing) == set(new.optional_keys) and new.optional_keys
+    completion, visibility = random_inputs(5)
+    evidence = torch.randint(0, 256, (*SHAPE, 2), generator=torch.Generator().manual_seed(5)).to(torch.uint8)
+    assert torch.equal(new.refine(completion, visibility, evidence), old.refine(completion, visibility))
+    with pytest.raises(ValueError, match="evidence"):
+        new.refine(completion, visibility)
+
+
+def test_a_short_run_learns_from_the_decoders_evidence():
+    """Every voxel of the completion is 'road'; only the evidence says which are truly occupied."""
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(8, 16), groups=4, evidence=2, prior=0.0)
+    opt = torch.optim.Adam(head.parameters(), lr=0.02)
+    g = torch.Generator().manual_seed(1)
+
+    def batch() -> tuple[torch.Tensor, ...]:
+        occupied = torch.rand(SHAPE, generator=g) < 0.5
+        target = torch.where(occupied, 9, 0).to(torch.uint8)
+        p_occ = torch.where(occupied, 200, 60).to(torch.uint8)
+        evidence = torch.stack([p_occ, p_occ], -1)
+        return torch.full(SHAPE, 9, dtype=torch.uint8), torch.full(SHAPE, UNKNOWN, dtype=torch.uint8), target, evidence
+
+    def accuracy() -> float:
+        completion, visibility, target, evidence = batch()
+        return float((head.refine(completion, visibility, evidence) == target).float().mean())
+
+    assert accuracy() < 0.7
+    for _ in range(80):
+        completion, visibility, target, evidence = batch()
+        loss = refine_loss(head, completion, visibility, target, evidence=evidence)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert accuracy() > 0.95
+
+
 def test_observed_keeps_hits_occupied():
     completion, visibility = random_inputs(4)
     completion[completion == 0] = 5
@@ -143,7 +189,13 @@ def test_pipeline_refines_within_the_observation(tiny_models, kitti_seq):
     assert (c.grid[c.visibility == OCCUPIED] > 0).all()
     assert (c.grid[(c.visibility == FREE)] == 0).all()
     plain = pipeline.complete(xyz, None, SamplingOptions(1, 1), refine=False)
-    assert "refine" not in plain.timings_ms
+    assert "refine" not in plain.timings_ms and plain.evidence is None
+    told = pipeline.complete(xyz, None, SamplingOptions(1, 1), refine=False, evidence=True)
+    assert told.evidence.shape == (*told.grid.shape, 2) and told.evidence.dtype == np.uint8
+    p_occ, p_top = told.evidence[..., 0].astype(int), told.evidence[..., 1].astype(int)
+    assert (p_top <= p_occ + 1).all() and (p_occ > 0).any()  # a class's share of the occupied probability
+    decoded_empty = (p_occ < 128) & (told.visibility == UNKNOWN)
+    assert (told.grid[decoded_empty & (p_occ == 0)] == 0).all()  # outside decoded patches: nothing invented
 
 
 def test_head_of_other_upstream_models_is_refused(tiny_models, tmp_path):
@@ -168,3 +220,14 @@ def test_cache_of_other_models_is_refused(tiny_models, tmp_path):
         build_refine_cache(tiny_models, tiny_models.parent / "data", ["00"], copy)
     with np.load(next(cache.glob("*/*.npz"))) as z:
         assert z["completion"].shape == z["visibility"].shape == z["target"].shape == (256, 256, 32)
+
+
+def test_cache_without_evidence_is_refused_for_a_head_that_reads_it(tiny_models, tmp_path):
+    copy = tmp_path / "cache"
+    shutil.copytree(tiny_models.parent / "refine_cache", copy)
+    with pytest.raises(RefineCacheError, match="no decoder evidence.*new folder"):
+        build_refine_cache(tiny_models, tiny_models.parent / "data", ["00"], copy, evidence=True)
+    fresh = tmp_path / "fresh"
+    build_refine_cache(tiny_models, tiny_models.parent / "data", ["00"], fresh, evidence=True, progress=False)
+    with np.load(next(fresh.glob("*/*.npz"))) as z:
+        assert z["evidence"].shape == (*z["completion"].shape, 2)

@@ -17,7 +17,8 @@ class RefineConfig:
     `squeeze` BEV channels after the 1x1 conv; `channels` per 2D U-Net level; `head_channels` features per voxel;
     `reach` how far (voxels in x, y) from the completion's surfaces the head classifies; `prior` the initial
     logit of the input class; `threshold` the share of probability the non-empty classes need for a voxel to be
-    occupied."""
+    occupied; `evidence` the decoder evidence channels the head reads (0: none, 2: P(occupied), P(likeliest
+    class))."""
 
     grid: Shape3 = (256, 256, 32)
     num_classes: int = 20
@@ -29,6 +30,7 @@ class RefineConfig:
     reach: int = 2
     prior: float = 4.0
     threshold: float = 0.5
+    evidence: int = 0
 
     def __post_init__(self) -> None:
         factor = 2 ** (len(self.channels) - 1)
@@ -37,6 +39,8 @@ class RefineConfig:
                               f"by {factor}")
         if not 0.0 < self.threshold < 1.0:
             raise ConfigError(f"refine model: threshold must lie in (0, 1), got {self.threshold}")
+        if self.evidence not in (0, 2):
+            raise ConfigError(f"refine model: evidence must be 0 or 2 channels, got {self.evidence}")
         if min(self.embed, self.squeeze, self.head_channels) < 1 or self.num_classes < 2 or self.reach < 0:
             raise ConfigError("refine model: embed, squeeze and head_channels must be >= 1, num_classes >= 2, "
                               "reach >= 0")
@@ -54,4 +58,4 @@ class RefineConfig:
 
     def build(self) -> RefineHead:
         return RefineHead(self.grid[2], self.num_classes, self.embed, self.squeeze, self.channels, self.groups,
-                          self.head_channels, self.reach, self.prior, self.threshold)
+                          self.head_channels, self.reach, self.prior, self.threshold, self.evidence)

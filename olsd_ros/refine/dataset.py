@@ -1,4 +1,5 @@
-"""(completion, visibility, target) items of a refinement cache (cache.py), as the refinement head trains.
+"""(completion, visibility, target[, evidence]) items of a refinement cache (cache.py), as the refinement head
+trains.
 
 Items are indexed by virtual index (olsd_ros.train.sampler); v seeds a random mirror in y and, with `crop`
 (cx, cy), a random crop in x, y (the head is fully convolutional: crops train it cheaper).
@@ -12,30 +13,35 @@ import numpy as np
 import torch
 from torch.utils.data import Dataset
 
-from olsd_ros.refine.cache import RefineCacheError, frame_file, read_index
+from olsd_ros.refine.cache import RefineCacheError, frame_file, has_evidence, read_index
 
-Item = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
+Item = tuple[torch.Tensor, ...]
 
 
 class RefinePairs(Dataset):
     """Cached frames of `sequences`; items uint8 [X, Y, Z] (or [cx, cy, Z] cropped) completion, visibility,
-    target."""
+    target, and with `evidence` the decoder's evidence uint8 [X, Y, Z, 2]."""
 
     def __init__(self, cache: str | Path, sequences: list[str], upstream: dict[str, str], augment: bool = True,
-                 seed: int = 0, crop: tuple[int, int] | None = None) -> None:
-        if read_index(cache)["upstream"] != upstream:
+                 seed: int = 0, crop: tuple[int, int] | None = None, evidence: bool = False) -> None:
+        index = read_index(cache)
+        if index["upstream"] != upstream:
             raise RefineCacheError(f"{cache}: made from other models than the config's data.model; rebuild it")
+        if evidence and not has_evidence(index):
+            raise RefineCacheError(f"{cache}: holds no decoder evidence, which this head reads; use a new cache")
         self.files = sorted(p for s in sequences for p in frame_file(cache, s, 0).parent.glob("*.npz"))
         if not self.files:
             raise RefineCacheError(f"{cache}: no cached frames of sequences {sequences}")
-        self.augment, self.seed, self.crop = augment, seed, crop
+        self.augment, self.seed, self.crop, self.evidence = augment, seed, crop, evidence
 
     def __len__(self) -> int:
         return len(self.files)
 
-    def load(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def load(self, i: int) -> tuple[np.ndarray, ...]:
+        """completion, visibility, target (and evidence) of cached frame i."""
+        keys = ("completion", "visibility", "target", "evidence")[: 4 if self.evidence else 3]
         with np.load(self.files[i]) as z:
-            return z["completion"], z["visibility"], z["target"]
+            return tuple(z[k] for k in keys)
 
     def __getitem__(self, v: int) -> Item:
         arrays = self.load(v % len(self.files))

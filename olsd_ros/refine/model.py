@@ -9,9 +9,13 @@ an untrained head returns the completion and training learns the corrections: th
 seen patch, the patches the decoder invented. Only the candidate voxels are classified: not carved free (carved
 ones are emptied by the observation law anyway) and within `reach` voxels (x, y; one in z) of an occupied voxel
 of the completion; the others keep the completion's value, which keeps dense [C, X, Y, Z] tensors out of memory.
+With `evidence` channels (2) the head also reads the decoder's confidence per voxel (P(occupied), P(likeliest
+class); vae.model.GraphVAE.to_evidence): added to the embedding before the BEV, and, with the voxel's features,
+through a small MLP to its logits; both start at zero, so a head grown from one without evidence
+(`optional_keys`) first gives what that one gave.
 
 completion uint8 [B, X, Y, Z] learning ids (IGNORE allowed), visibility uint8 [B, X, Y, Z] {UNKNOWN, FREE,
-OCCUPIED}.
+OCCUPIED}, evidence uint8 [B, X, Y, Z, evidence] probabilities x 255 (0 outside decoded patches).
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from olsd_ros.lmscnet.model import BEVUNet
 from olsd_ros.taxonomy import IGNORE
 
 VISIBILITY_STATES = 3
+EVIDENCE_HIDDEN = 16
 
 
 class RefineHead(nn.Module):
@@ -34,10 +39,10 @@ class RefineHead(nn.Module):
 
     def __init__(self, height: int, num_classes: int, embed: int = 4, squeeze: int = 32,
                  channels: Sequence[int] = (16, 32, 48), groups: int = 8, head_channels: int = 4,
-                 reach: int = 2, prior: float = 4.0, threshold: float = 0.5) -> None:
+                 reach: int = 2, prior: float = 4.0, threshold: float = 0.5, evidence: int = 0) -> None:
         super().__init__()
         self.height, self.num_classes, self.reach, self.features = height, num_classes, reach, head_channels
-        self.threshold = threshold
+        self.threshold, self.evidence = threshold, evidence
         self.factor = 2 ** (len(channels) - 1)
         self.embed = nn.Embedding((num_classes + 1) * VISIBILITY_STATES, embed)  # class row num_classes: IGNORE
         self.squeeze = nn.Linear(height * embed, squeeze)  # a 1x1 conv over the BEV, on columns [.., Z * E]
@@ -48,14 +53,32 @@ class RefineHead(nn.Module):
         with torch.no_grad():
             self.class_prior.weight.zero_()
             self.class_prior.weight[:num_classes].fill_diagonal_(prior)
+        if evidence:
+            self.evidence_embed = nn.Linear(evidence, embed, bias=False)
+            self.evidence_logits = nn.Sequential(nn.Linear(head_channels + evidence, EVIDENCE_HIDDEN), nn.ReLU(),
+                                                 nn.Linear(EVIDENCE_HIDDEN, num_classes))
+            with torch.no_grad():
+                for layer in (self.evidence_embed, self.evidence_logits[2]):
+                    for w in layer.parameters():
+                        w.zero_()
 
-    def check(self, completion: torch.Tensor, visibility: torch.Tensor) -> None:
-        """ValueError unless both are [B, X, Y, height] with X, Y divisible by the U-Net's factor."""
+    @property
+    def optional_keys(self) -> tuple[str, ...]:
+        """State-dict keys a head without evidence lacks (they keep their zero start when grown from one)."""
+        return tuple(k for k in self.state_dict() if k.startswith("evidence_"))
+
+    def check(self, completion: torch.Tensor, visibility: torch.Tensor, evidence: torch.Tensor | None) -> None:
+        """ValueError unless both are [B, X, Y, height] with X, Y divisible by the U-Net's factor, and evidence
+        [B, X, Y, height, self.evidence] when the head reads it."""
         shape = tuple(completion.shape)
         if (completion.dim() != 4 or shape != tuple(visibility.shape) or shape[3] != self.height
                 or any(s % self.factor for s in shape[1:3])):
             raise ValueError(f"refine head needs completion and visibility [B, X, Y, {self.height}] with X, Y "
                              f"divisible by {self.factor}, got {shape} and {tuple(visibility.shape)}")
+        if self.evidence and (evidence is None or tuple(evidence.shape) != (*shape, self.evidence)):
+            got = None if evidence is None else tuple(evidence.shape)
+            raise ValueError(f"refine head reads the decoder's evidence [B, X, Y, Z, {self.evidence}] "
+                             f"(Completion.evidence), got {got}")
 
     def classes(self, completion: torch.Tensor) -> torch.Tensor:
         """int32 [B, X, Y, Z]: learning ids with IGNORE mapped to row num_classes."""
@@ -66,35 +89,48 @@ class RefineHead(nn.Module):
         """bool [B, X, Y, Z]: the voxels the head classifies (module doc)."""
         return candidates(completion, visibility, self.reach)
 
-    def lifted(self, ids: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+    def lifted(self, ids: torch.Tensor, visibility: torch.Tensor, evidence: torch.Tensor | None = None) -> torch.Tensor:
         """float [B * X * Y * Z, head_channels] (row-major voxels): the per-voxel features before their ReLU."""
         x = self.embed(ids * VISIBILITY_STATES + visibility.to(torch.int32).clamp_max(VISIBILITY_STATES - 1))
+        if self.evidence:
+            x = x + self.evidence_embed(_probabilities(evidence))
         b, nx, ny, nz, e = x.shape
         bev = self.squeeze(x.reshape(b, nx, ny, nz * e)).permute(0, 3, 1, 2)  # [B, squeeze, X, Y]
         return self.lift(self.unet(bev).permute(0, 2, 3, 1)).reshape(-1, self.features)  # (z, feature) order
 
-    def voxel_logits(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
+    def voxel_logits(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor,
+                     evidence: torch.Tensor | None = None) -> torch.Tensor:
         """Class logits [M, C] at the True voxels of bool voxels [B, X, Y, Z] (row-major order), the input-class
         prior included; only those M rows are activated and classified."""
-        self.check(completion, visibility)
+        self.check(completion, visibility, evidence)
         ids = self.classes(completion)
         rows = voxels.reshape(-1).nonzero().squeeze(1)
         prior = (self.class_prior.weight + self.classifier.bias).index_select(0, ids.reshape(-1)[rows])
-        features = F.relu(self.lifted(ids, visibility).index_select(0, rows))
-        return torch.addmm(prior, features, self.classifier.weight.t())
+        features = F.relu(self.lifted(ids, visibility, evidence).index_select(0, rows))
+        logits = torch.addmm(prior, features, self.classifier.weight.t())
+        if self.evidence:
+            local = _probabilities(evidence.reshape(-1, self.evidence).index_select(0, rows))
+            logits = logits + self.evidence_logits(torch.cat([features, local], 1))
+        return logits
 
     @torch.no_grad()
-    def refine(self, completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+    def refine(self, completion: torch.Tensor, visibility: torch.Tensor,
+               evidence: torch.Tensor | None = None) -> torch.Tensor:
         """uint8 [B, X, Y, Z]: at the candidate voxels, occupied where the classes other than empty have more
         than `threshold` of the probability, with the likeliest of them; the completion elsewhere (carved voxels
         empty). At threshold 0.5 this recalls more than the argmax over all classes (where empty competes with
         each class alone): +0.8 IoU on the validation frames of the first kitti head."""
         voxels = self.candidates(completion, visibility)
         out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
-        probs = self.voxel_logits(completion, visibility, voxels).softmax(1)
+        probs = self.voxel_logits(completion, visibility, voxels, evidence).softmax(1)
         occupied = probs[:, 0] < 1.0 - self.threshold
         out[voxels] = torch.where(occupied, probs[:, 1:].argmax(1) + 1, 0).to(torch.uint8)
         return out
+
+
+def _probabilities(evidence: torch.Tensor) -> torch.Tensor:
+    """float in [0, 1] of uint8 evidence (probabilities x 255)."""
+    return evidence.float() / 255.0
 
 
 def candidates(completion: torch.Tensor, visibility: torch.Tensor, reach: int) -> torch.Tensor:

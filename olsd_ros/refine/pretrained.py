@@ -49,9 +49,11 @@ class Refiner:
         return cls(head, upstream, resolve_device(device) if isinstance(device, str) else device)
 
     @torch.no_grad()
-    def apply(self, grids: torch.Tensor, visibility: np.ndarray) -> torch.Tensor:
+    def apply(self, grids: torch.Tensor, visibility: np.ndarray, evidence: torch.Tensor | None = None) -> torch.Tensor:
         """Refined uint8 [S, X, Y, Z] of grids uint8 [S, X, Y, Z] (observation applied) given the scan's fine
-        tri-state uint8 [X, Y, Z]: carved voxels empty, hit voxels occupied."""
+        tri-state uint8 [X, Y, Z] and, for a head that reads it, the decoder's evidence uint8 [S, X, Y, Z, 2]:
+        carved voxels empty, hit voxels occupied."""
         g = grids.to(self.device)
         v = torch.from_numpy(np.ascontiguousarray(visibility)).to(self.device)[None].expand_as(g)
-        return observed(self.head.refine(g, v), g, v).to(grids.device)
+        e = evidence.to(self.device) if self.head.evidence and evidence is not None else None
+        return observed(self.head.refine(g, v, e), g, v).to(grids.device)

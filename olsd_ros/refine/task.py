@@ -38,20 +38,22 @@ from olsd_ros.train.config import TrainConfig, sequence_names
 
 DATA_KEYS = ("model", "root", "val_root", "train_sequences", "val_sequences", "cache", "val_cache", "augment", "crop",
              "keep_weight")
-Batch = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
+Batch = tuple[torch.Tensor, ...]
 
 
 def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor, target: torch.Tensor,
-                weights: torch.Tensor | None = None, keep_weight: float = 0.0) -> torch.Tensor:
+                weights: torch.Tensor | None = None, keep_weight: float = 0.0,
+                evidence: torch.Tensor | None = None) -> torch.Tensor:
     """Weighted CE of the head's logits against target at its candidate voxels whose target is scored (uint8
-    [B, X, Y, Z] each), plus `keep_weight` x the mean CE against the completion's own class at the candidates
-    whose target is not scored (the space no scan of the sequence saw: without it nothing holds the head there
-    and it invents geometry, e.g. whole layers of `trunk` above the scored heights)."""
+    [B, X, Y, Z] each; evidence [B, X, Y, Z, 2] for a head that reads it), plus `keep_weight` x the mean CE
+    against the completion's own class at the candidates whose target is not scored (the space no scan of the
+    sequence saw: without it nothing holds the head there and it invents geometry, e.g. whole layers of `trunk`
+    above the scored heights)."""
     near = model.candidates(completion, visibility)
     scored = near & (target != IGNORE)
     kept = near & (target == IGNORE) & (completion != IGNORE) if keep_weight > 0 else torch.zeros_like(scored)
     voxels = scored | kept
-    logits = model.voxel_logits(completion, visibility, voxels)
+    logits = model.voxel_logits(completion, visibility, voxels, evidence)
     is_scored = scored[voxels]
     loss = F.cross_entropy(logits[is_scored], target[voxels][is_scored].long(), weight=weights)
     if bool(kept.any()):
@@ -76,14 +78,16 @@ class RefineTask:
             raise ConfigError(f"refine data: crop {crop} must be [cx, cy], multiples of {factor} voxels")
         train_seqs = sequence_names(data.get("train_sequences"), "train_sequences")
         val_seqs = sequence_names(data.get("val_sequences"), "val_sequences")
-        device = resolve_device(cfg.device)
-        build_refine_cache(data["model"], data["root"], train_seqs, data["cache"], device, cfg.seed)
+        device, evidence = resolve_device(cfg.device), self.config.evidence > 0
+        build_refine_cache(data["model"], data["root"], train_seqs, data["cache"], device, cfg.seed,
+                           evidence=evidence)
         build_refine_cache(data["model"], data.get("val_root", data["root"]), val_seqs, data["val_cache"], device,
-                           cfg.seed)
+                           cfg.seed, evidence=evidence)
         self.upstream = upstream_checksums(data["model"])
         self.train_set = RefinePairs(data["cache"], train_seqs, self.upstream, bool(data.get("augment", True)),
-                                     cfg.seed, None if crop is None else (int(crop[0]), int(crop[1])))
-        self.val_set = RefinePairs(data["val_cache"], val_seqs, self.upstream, augment=False, seed=cfg.seed)
+                                     cfg.seed, None if crop is None else (int(crop[0]), int(crop[1])), evidence)
+        self.val_set = RefinePairs(data["val_cache"], val_seqs, self.upstream, augment=False, seed=cfg.seed,
+                                   evidence=evidence)
         self.weights = self._class_weights()
         self.keep_weight = float(data.get("keep_weight", 0.0))
         if self.keep_weight < 0:
@@ -92,7 +96,7 @@ class RefineTask:
     def _class_weights(self) -> torch.Tensor:
         counts = np.zeros(self.spec.num_classes, dtype=np.float64)
         for i in range(len(self.train_set)):
-            completion, visibility, target = (torch.from_numpy(a)[None] for a in self.train_set.load(i))
+            completion, visibility, target = (torch.from_numpy(a)[None] for a in self.train_set.load(i)[:3])
             scored = candidates(completion, visibility, self.config.reach) & (target != IGNORE)
             t = target[scored].long()
             counts += np.bincount(t.numpy(), minlength=self.spec.num_classes)[: self.spec.num_classes]
@@ -105,21 +109,23 @@ class RefineTask:
         return self.train_set, self.val_set
 
     def collate(self, items: list[Item]) -> Batch:
-        """-> completion, visibility, target uint8 [B, X, Y, Z]."""
+        """-> completion, visibility, target uint8 [B, X, Y, Z] (and evidence [B, X, Y, Z, 2])."""
         return tuple(torch.stack(t) for t in zip(*items, strict=True))  # type: ignore[return-value]
 
     def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
-        completion, visibility, target = (t.to(device) for t in batch)
-        loss = refine_loss(model, completion, visibility, target, self.weights.to(device), self.keep_weight)
+        completion, visibility, target, *evidence = (t.to(device) for t in batch)
+        loss = refine_loss(model, completion, visibility, target, self.weights.to(device), self.keep_weight,
+                           evidence[0] if evidence else None)
         return loss, {"ce": loss.item()}
 
     def evaluate(self, model: nn.Module, batches: Iterator[Batch], device: torch.device) -> dict[str, float]:
         """The official scores of the refined and of the input grids (observation applied) over the batches."""
         refined, given = SSCConfusion(self.spec.num_classes), SSCConfusion(self.spec.num_classes)
         added = occupied = 0
-        for completion, visibility, target in batches:
+        for completion, visibility, target, *evidence in batches:
             c, v = completion.to(device), visibility.to(device)
-            grid = observed(model.refine(c, v), c, v).cpu()
+            e = evidence[0].to(device) if evidence else None
+            grid = observed(model.refine(c, v, e), c, v).cpu()
             refined.add(grid.numpy(), target.numpy())
             given.add(completion.numpy(), target.numpy())
             added += int(((grid > 0) & (completion == 0) & (target == IGNORE)).sum())

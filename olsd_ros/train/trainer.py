@@ -137,11 +137,15 @@ class Trainer:
         return True
 
     def load_init(self, stage_dir: str | Path) -> None:
-        """Start from the weights of a trained stage directory (same stage, spec and sizes; fresh optimizer and
-        LR schedule); its provenance is kept under `provenance.init_from` of the exported model."""
+        """Start from the weights of a trained stage directory (same stage, spec and sizes, but for the model's
+        `optional_keys`, which keep their start; fresh optimizer and LR schedule); its provenance is kept under
+        `provenance.init_from` of the exported model."""
         config, state = load_model(stage_dir, self.cfg.stage, self.cfg.spec)
+        optional = set(getattr(self.model, "optional_keys", ()))  # parts a model may grow, e.g. a head's inputs
         try:
-            self.model.load_state_dict(state)
+            missing, unexpected = self.model.load_state_dict(state, strict=False)
+            if unexpected or set(missing) - optional:
+                raise RuntimeError(f"missing keys {sorted(set(missing) - optional)}, unexpected keys {unexpected}")
         except RuntimeError as exc:
             detail = " ".join(str(exc).split())[:300]
             raise CheckpointError(f"--init-from {stage_dir}: its weights do not fit the model of this config "

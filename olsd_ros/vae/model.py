@@ -207,3 +207,12 @@ class GraphVAE(nn.Module):
         coords = self.patch_coords(decoded.graphs.octree, decoded.patch_nodes)
         return scatter_patches(decoded.voxel_logits.argmax(1).to(torch.uint8), coords, grid_shape)
 
+    def to_evidence(self, decoded: Decoded, grid_shape: tuple[int, int, int, int]) -> torch.Tensor:
+        """uint8 [B, X, Y, Z, 2] the decoder's confidence x 255 per voxel: P(occupied) = 1 - P(empty) and the
+        probability of the likeliest non-empty class (0 outside decoded patches)."""
+        coords = self.patch_coords(decoded.graphs.octree, decoded.patch_nodes)
+        probs = decoded.voxel_logits.softmax(1)
+        channels = (1.0 - probs[:, 0], probs[:, 1:].amax(1))
+        return torch.stack([scatter_patches((c * 255.0).round().to(torch.uint8), coords, grid_shape)
+                            for c in channels], -1)
+
