@@ -22,6 +22,7 @@ from olsd_ros.eval.harness import evaluate
 from olsd_ros.eval.results import MAP_TOPIC, MARKERS_TOPIC, load_prediction
 from olsd_ros.eval.settings import EvalSettings
 from olsd_ros.eval.sources import EvalFrame, SourceOptions
+from olsd_ros.grid.clean import usable
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.spec import get_spec
 from olsd_ros.synth.writer import SynthOptions, synthesize
@@ -153,6 +154,18 @@ def test_bag_input_matched_to_ground_truth_by_index(seq, tmp_path):
     assert [(f["frame"], f["stamp_ns"]) for f in report["frames"]] == [(i, stamps[i]) for i in GT_FRAMES]
     unscored = evaluate(EvalSettings(str(bag), str(tmp_path / "u"), "scan", png_every=0, frames=3), progress=False)
     assert unscored["frames"] == 3 and unscored["scored"] == 0 and unscored["iou"] is None
+
+
+def test_min_range_drops_the_near_points_for_every_method(seq, tmp_path):
+    """--min-range: the scan baseline's prediction is the voxelized scan without its points near the sensor."""
+    xyz = SequenceReader(seq, KITTI.grid).frame(GT_FRAMES[0]).scan[:, :3]
+    near = np.linalg.norm(xyz, axis=1) <= 8.0
+    assert near.any() and not near.all()
+    run = evaluate(EvalSettings(str(seq), str(tmp_path / "m"), "scan", png_every=0, min_range=8.0), progress=False)
+    assert run["setting"]["min_range"] == 8.0
+    got = load_prediction(tmp_path / "m", GT_FRAMES[0]) > 0
+    np.testing.assert_array_equal(got, occupancy(xyz[usable(xyz, 80.0, 8.0)], KITTI))
+    assert not np.array_equal(got, occupancy(xyz, KITTI))
 
 
 def test_windows_clip_at_the_ends():

@@ -51,6 +51,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "(the first is scored; S > 1 costs ~S times and gives the per-voxel uncertainty the node "
                    "publishes)")
     p.add_argument("--max-range", type=float, default=80.0, help="drop points beyond this range (m)")
+    p.add_argument("--min-range", type=float, default=0.0, help="drop points nearer than this to the sensor (m): "
+                   "returns from the robot's own body, as the node's min_range")
     p.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
     p.add_argument("--ground-truth", metavar="SEQ_DIR", help="bag input: sequence whose voxels/*.label match "
                    "the bag's clouds by index")
@@ -101,6 +103,7 @@ def settings(args: argparse.Namespace) -> EvalSettings:
                         keep_observed=not args.no_keep_observed,
                         structure=args.structure,
                         seed=args.seed, num_samples=args.num_samples, max_range=args.max_range, device=args.device,
+                        min_range=args.min_range,
                         frames=args.frames,
                         png_every=args.png_every, resume=args.resume, overwrite=args.overwrite, source=source)
 

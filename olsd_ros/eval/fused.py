@@ -26,7 +26,7 @@ from olsd_ros.eval.harness import scored_grid
 from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.predictors import make_predictor
 from olsd_ros.eval.settings import EvalSettings
-from olsd_ros.eval.sources import input_kind, label_truth, sequence_frames
+from olsd_ros.eval.sources import input_kind, label_truth, sequence_frames, without_near
 from olsd_ros.fusion.mapper import Mapper
 from olsd_ros.fusion.voxel_map import FusionConfig
 from olsd_ros.grid import carving
@@ -74,6 +74,7 @@ def evaluate_fused(s: EvalSettings, fuse_every: int = 1, progress: bool = True) 
     per_scan, fuse_ms, t0 = SSCConfusion(spec.num_classes), [], time.perf_counter()
     for frame in tqdm(sequence_frames(reader, frame_ids), total=len(frame_ids), desc="fused eval",
                       unit="scan", disable=not progress):
+        frame = without_near(frame, s.min_range)
         clean = clean_points(frame.xyz, s.max_range)
         seen = carving.fine_tri_state(clean.xyz, spec, s.max_range)
         labels = None if frame.labels is None else spec.taxonomy.to_learning(frame.labels)[clean.keep]

@@ -25,7 +25,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.eval.predictors import check_method, make_predictor
 from olsd_ros.eval.report import COMPLETED, FAILED, Report
 from olsd_ros.eval.settings import EvalSettings
-from olsd_ros.eval.sources import EvalFrame, Truth, frames_with_truth, input_kind
+from olsd_ros.eval.sources import EvalFrame, Truth, frames_with_truth, input_kind, without_near
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.clean import usable
@@ -48,7 +48,7 @@ def setting_of(s: EvalSettings) -> dict[str, Any]:
         "structure": s.structure,
         "seed": s.seed if olsd else None, "num_samples": s.num_samples if olsd else None,
         "device": s.device if learned else None, "use_labels": s.use_labels, "semantic": s.semantic,
-        "max_range": s.max_range, "frames": s.frames,
+        "max_range": s.max_range, "min_range": s.min_range, "frames": s.frames,
         **{k: v for k, v in asdict(s.source).items() if k != "max_range"},
     }
 
@@ -139,6 +139,7 @@ class Harness:
 
     def _frame(self, frame: EvalFrame, truth: Truth | None, read_ms: float,
                position: int) -> tuple[dict[str, Any], SSCConfusion | None, dict[str, SSCConfusion] | None]:
+        frame = without_near(frame, self.s.min_range)  # every method and the scoring see the same scan
         record: dict[str, Any] = {"frame": frame.index, "stamp_ns": frame.stamp_ns, "frame_id": frame.frame_id,
                                   "status": FAILED, "reason": None, "iou": None, "miou": None, "timings": {}}
         try:

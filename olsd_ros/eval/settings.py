@@ -31,6 +31,7 @@ class EvalSettings:
     seed: int = 0
     num_samples: int = 1
     max_range: float = 80.0
+    min_range: float = 0.0
     device: str = "auto"
     frames: int | None = None
     png_every: int = 5

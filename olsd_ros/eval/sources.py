@@ -9,7 +9,7 @@ accumulated from labeled scans (see accumulate.py).
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import islice
 from pathlib import Path
 
@@ -20,6 +20,7 @@ from olsd_ros.data.sequence import SequenceReader
 from olsd_ros.errors import DataFormatError
 from olsd_ros.eval.accumulate import accumulated_truth, windows
 from olsd_ros.eval.metrics import raw_to_eval
+from olsd_ros.grid.clean import usable
 from olsd_ros.spec import SceneSpec
 
 
@@ -42,6 +43,14 @@ class Truth:
 
     target: np.ndarray
     invalid: np.ndarray | None
+
+
+def without_near(frame: EvalFrame, min_range: float) -> EvalFrame:
+    """The frame without its points within `min_range` m of the sensor (the robot's own body; 0: all kept)."""
+    if min_range <= 0:
+        return frame
+    keep = usable(frame.xyz, float("inf"), min_range)
+    return replace(frame, xyz=frame.xyz[keep], labels=None if frame.labels is None else frame.labels[keep])
 
 
 @dataclass(frozen=True)
