@@ -26,6 +26,7 @@ from olsd_ros.synth.streetmap import (
     StreetMap,
     build_street_map,
     ground_from_map,
+    rectangle_samples,
 )
 
 MARGIN = 95.0  # m of scene around the sensor's path (sensor range 80 m)
@@ -94,11 +95,7 @@ class _Layout:
 
     def footprint(self, x: float, y: float, yaw: float, half_l: float, half_w: float) -> np.ndarray:
         """World xy samples [K, 2] covering a rectangle (0.3 m spacing, edges included)."""
-        u = np.linspace(-half_l, half_l, max(2, int(2 * half_l / 0.3) + 2))
-        v = np.linspace(-half_w, half_w, max(2, int(2 * half_w / 0.3) + 2))
-        uu, vv = np.meshgrid(u, v, indexing="ij")
-        c, s = np.cos(yaw), np.sin(yaw)
-        return np.stack([x + c * uu - s * vv, y + s * uu + c * vv], axis=-1).reshape(-1, 2)
+        return rectangle_samples(x, y, yaw, half_l, half_w, 0.3)
 
     def claim(self, x: float, y: float, yaw: float, half_l: float, half_w: float, zones: tuple[int, ...]) -> bool:
         """Claim a free rectangle whose cells are all in `zones`; False (nothing claimed) otherwise."""

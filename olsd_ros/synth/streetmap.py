@@ -47,6 +47,16 @@ class Road:
         return d
 
 
+def rectangle_samples(x: float, y: float, yaw: float, half_l: float, half_w: float, spacing: float) -> np.ndarray:
+    """World xy samples [K, 2] covering a rectangle (centre x, y, heading yaw, half sizes; m), at most `spacing`
+    m apart, edges included: what a placement claims on a raster."""
+    u = np.linspace(-half_l, half_l, max(2, int(2 * half_l / spacing) + 2))
+    v = np.linspace(-half_w, half_w, max(2, int(2 * half_w / spacing) + 2))
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.stack([x + c * uu - s * vv, y + s * uu + c * vv], axis=-1).reshape(-1, 2)
+
+
 @dataclass
 class StreetMap:
     """zone int8 [W, H] (CARRIAGEWAY..LOT), road index int8 [W, H] of the road deciding each cell,

@@ -12,7 +12,7 @@ from olsd_ros.synth import objects as ob
 from olsd_ros.synth.ground import GroundMap
 from olsd_ros.synth.primitives import BOX, PrimitiveList
 from olsd_ros.synth.scene import Path, Scene
-from olsd_ros.synth.streetmap import OTHER_GROUND, PARKING_ID, RES, ROAD, SIDEWALK_ID, TERRAIN
+from olsd_ros.synth.streetmap import OTHER_GROUND, PARKING_ID, RES, ROAD, SIDEWALK_ID, TERRAIN, rectangle_samples
 
 MARGIN = 60.0  # m of ground raster around the yard (what the openings show)
 CLEAR = 1.2  # m kept free on either side of the robot's path
@@ -26,10 +26,7 @@ class _Claims:
         self.taken = np.zeros(np.ceil((upper - lower) / RES).astype(int), dtype=bool)
 
     def _cells(self, x: float, y: float, yaw: float, half_l: float, half_w: float) -> tuple[np.ndarray, ...]:
-        u, v = np.meshgrid(np.linspace(-half_l, half_l, max(2, int(2 * half_l / 0.2) + 2)),
-                           np.linspace(-half_w, half_w, max(2, int(2 * half_w / 0.2) + 2)), indexing="ij")
-        c, s = np.cos(yaw), np.sin(yaw)
-        xy = np.stack([x + c * u - s * v, y + s * u + c * v], axis=-1).reshape(-1, 2)
+        xy = rectangle_samples(x, y, yaw, half_l, half_w, 0.2)
         ij = np.floor((xy - self.origin) / RES).astype(int)
         ok = (ij >= 0).all(axis=1) & (ij < self.taken.shape).all(axis=1)
         return ij[:, 0], ij[:, 1], ok
