@@ -1,0 +1,43 @@
+# The control of refine_kitti_evidence.yaml: the same continuation of the shipped head (data, steps, lr, seed),
+# without the decoder's evidence, on the shipped head's cache (the same upstream models and streets; sampled with
+# seed 5, the evidence cache with 11), so that what the evidence adds is told apart from what 3000 more steps
+# add (both are scored on the evidence cache's validation frames):
+#   olsd train refine --config olsd_ros/configs/refine_kitti_evidence_control.yaml --init-from models/kitti/refine
+stage: refine
+spec: kitti
+seed: 11
+device: auto
+threads: 1
+out: runs/refine_kitti_evidence_control
+data:
+  model: models/kitti             # the pipeline whose completions the head refines (its stages' sha256 are kept)
+  root: data/synth_kitti_mix
+  train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11", "12", "13", "14", "15", "16", "17", "18", "19", "20", "21", "22", "23", "24", "25", "26", "27", "30", "31", "32", "33", "34", "35", "36", "37", "38", "39", "40", "41", "42", "43"]
+  val_sequences: ["28", "29", "44", "45"]
+  cache: runs/refine_cache_kitti_mix
+  val_cache: runs/refine_cache_kitti_mix
+  augment: true
+  keep_weight: 0.05               # CE toward the completion at unscored candidates (no invented geometry there)
+  crop: [128, 128]                # random crops for training; evaluation: whole scenes
+model:
+  embed: 4                        # features per (class, tri-state) of a voxel
+  squeeze: 32                     # BEV channels after the 1x1 conv over height x embed
+  channels: [16, 32, 48]          # 2D U-Net over the BEV: 256, 128, 64
+  groups: 8
+  head_channels: 4                # features per voxel
+  reach: 2                        # classify voxels within 2 voxels (x, y; 1 in z) of the completion's surfaces
+  prior: 4.0                      # initial logit of the input class (an untrained head keeps the completion)
+  threshold: 0.5                  # occupied where the non-empty classes hold more than this probability
+train:
+  steps: 3000
+  batch_size: 2
+  lr: 0.0005
+  weight_decay: 0.01
+  warmup_steps: 50
+  grad_clip: 1.0
+  ema_decay: 0.99
+  num_workers: 0
+  eval_every: 500
+  ckpt_every: 100
+  log_every: 20
+  eval_batches: 10
