@@ -231,3 +231,30 @@ def test_cache_without_evidence_is_refused_for_a_head_that_reads_it(tiny_models,
     build_refine_cache(tiny_models, tiny_models.parent / "data", ["00"], fresh, evidence=True, progress=False)
     with np.load(next(fresh.glob("*/*.npz"))) as z:
         assert z["evidence"].shape == (*z["completion"].shape, 2)
+
+
+def test_threshold_sweep_scores_what_the_head_gives(tiny_models, capsys):
+    """At the head's own threshold the sweep scores exactly head.refine; a lower threshold only adds occupied
+    voxels, so its recall is never lower; the CLI prints one row per threshold after the input's."""
+    from olsd_ros.cli.main import main
+    from olsd_ros.eval.metrics import SSCConfusion
+    from olsd_ros.refine.dataset import RefinePairs
+    from olsd_ros.refine.evaluate import threshold_scores
+    from olsd_ros.refine.pretrained import load_head
+
+    head, upstream = load_head(tiny_models / "refine")
+    cache = tiny_models.parent / "refine_cache"
+    scores = threshold_scores(head, upstream, cache, ["00", "01"], [0.05, head.threshold, 0.95], progress=False)
+    confusion = SSCConfusion(head.num_classes)
+    for completion, visibility, target in RefinePairs(cache, ["00", "01"], upstream, augment=False):
+        c, v = completion[None], visibility[None]
+        confusion.add(observed(head.refine(c, v), c, v).numpy(), target[None].numpy())
+    assert scores[head.threshold]["iou_completion"] == pytest.approx(confusion.scores()["iou_completion"])
+    assert scores[head.threshold]["miou"] == pytest.approx(confusion.scores()["miou"])
+    assert scores[0.05]["recall"] >= scores[head.threshold]["recall"] >= scores[0.95]["recall"]
+    assert main(["refine", "eval", "--head", str(tiny_models), "--cache", str(cache), "--sequences", "00",
+                 "--thresholds", "0.3", "0.7", "--quiet"]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ")][2:]
+    assert [r.split("|")[1].strip() for r in rows] == ["input completion", "0.3", "0.7"]
+    with pytest.raises(RefineCacheError, match="other models"):
+        threshold_scores(head, {**upstream, "vae": "0" * 64}, cache, ["00"], [0.5], progress=False)

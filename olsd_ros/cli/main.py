@@ -12,8 +12,8 @@ import sys
 
 from olsd_ros.errors import OlsdError
 
-SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "structure", "completion", "eval", "replay",
-               "bench", "demo", "soak", "sim_vs_real")
+SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "structure", "refine", "completion", "eval",
+               "replay", "bench", "demo", "soak", "sim_vs_real")
 
 
 def build_parser() -> argparse.ArgumentParser:

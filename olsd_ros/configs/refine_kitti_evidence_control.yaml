@@ -1,7 +1,7 @@
 # The control of refine_kitti_evidence.yaml: the same continuation of the shipped head (data, steps, lr, seed),
-# without the decoder's evidence, on the shipped head's cache (the same upstream models and streets; sampled with
-# seed 5, the evidence cache with 11), so that what the evidence adds is told apart from what 3000 more steps
-# add (both are scored on the evidence cache's validation frames):
+# without the decoder's evidence, on the same cache (the head reads its completions and leaves the evidence), so
+# that what the evidence adds is told apart from what 3000 more steps add (both scored with `olsd refine eval`
+# on the cache's validation frames):
 #   olsd train refine --config olsd_ros/configs/refine_kitti_evidence_control.yaml --init-from models/kitti/refine
 stage: refine
 spec: kitti
@@ -14,8 +14,8 @@ data:
   root: data/synth_kitti_mix
   train_sequences: ["00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11", "12", "13", "14", "15", "16", "17", "18", "19", "20", "21", "22", "23", "24", "25", "26", "27", "30", "31", "32", "33", "34", "35", "36", "37", "38", "39", "40", "41", "42", "43"]
   val_sequences: ["28", "29", "44", "45"]
-  cache: runs/refine_cache_kitti_mix
-  val_cache: runs/refine_cache_kitti_mix
+  cache: runs/refine_cache_kitti_evidence
+  val_cache: runs/refine_cache_kitti_evidence
   augment: true
   keep_weight: 0.05               # CE toward the completion at unscored candidates (no invented geometry there)
   crop: [128, 128]                # random crops for training; evaluation: whole scenes

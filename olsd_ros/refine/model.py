@@ -114,18 +114,31 @@ class RefineHead(nn.Module):
         return logits
 
     @torch.no_grad()
-    def refine(self, completion: torch.Tensor, visibility: torch.Tensor,
-               evidence: torch.Tensor | None = None) -> torch.Tensor:
-        """uint8 [B, X, Y, Z]: at the candidate voxels, occupied where the classes other than empty have more
-        than `threshold` of the probability, with the likeliest of them; the completion elsewhere (carved voxels
-        empty). At threshold 0.5 this recalls more than the argmax over all classes (where empty competes with
-        each class alone): +0.8 IoU on the validation frames of the first kitti head."""
+    def candidate_probabilities(self, completion: torch.Tensor, visibility: torch.Tensor,
+                                evidence: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """(candidate voxels bool [B, X, Y, Z], their class probabilities float [M, C] in row-major order)."""
         voxels = self.candidates(completion, visibility)
+        return voxels, self.voxel_logits(completion, visibility, voxels, evidence).softmax(1)
+
+    def decide(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor, probs: torch.Tensor,
+               threshold: float | None = None) -> torch.Tensor:
+        """uint8 [B, X, Y, Z]: at the candidate voxels, occupied where the classes other than empty have more
+        than `threshold` (default: the head's) of the probability, with the likeliest of them; the completion
+        elsewhere (carved voxels empty)."""
+        threshold = self.threshold if threshold is None else threshold
         out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
-        probs = self.voxel_logits(completion, visibility, voxels, evidence).softmax(1)
-        occupied = probs[:, 0] < 1.0 - self.threshold
+        occupied = probs[:, 0] < 1.0 - threshold
         out[voxels] = torch.where(occupied, probs[:, 1:].argmax(1) + 1, 0).to(torch.uint8)
         return out
+
+    @torch.no_grad()
+    def refine(self, completion: torch.Tensor, visibility: torch.Tensor,
+               evidence: torch.Tensor | None = None) -> torch.Tensor:
+        """uint8 [B, X, Y, Z]: `decide` at the head's threshold. At threshold 0.5 this recalls more than the
+        argmax over all classes (where empty competes with each class alone): +0.8 IoU on the validation frames
+        of the first kitti head; `olsd refine eval` scores a range of thresholds."""
+        voxels, probs = self.candidate_probabilities(completion, visibility, evidence)
+        return self.decide(completion, visibility, voxels, probs)
 
 
 def _probabilities(evidence: torch.Tensor) -> torch.Tensor:

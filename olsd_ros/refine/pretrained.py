@@ -23,6 +23,17 @@ def upstream_checksums(model_dir: str | Path) -> dict[str, str]:
             for s in UPSTREAM_STAGES if (model_dir / s / "config.yaml").is_file()}
 
 
+def load_head(stage_dir: str | Path, spec: str | None = None) -> tuple[RefineHead, dict[str, str]]:
+    """(head, upstream: stage -> sha256 of the models whose completions it was trained on) of a refine stage
+    dir; CheckpointError when it does not load."""
+    meta, state = load_model(stage_dir, STAGE, spec)
+    with describes_weights(Path(stage_dir)):
+        model = {k: v for k, v in meta["model"].items() if k not in ("upstream", "class_weights")}
+        head = RefineConfig.from_dict(model).build()
+        head.load_state_dict(state)
+    return head, dict(meta["model"].get("upstream", {}))
+
+
 class Refiner:
     """A trained head of one spec; `upstream`: stage -> sha256 of the models whose completions it was trained on."""
 
@@ -35,12 +46,8 @@ class Refiner:
         """Load `model_dir/refine`; CheckpointError when it does not fit or was trained on the completions of
         other stage models than those of `model_dir`."""
         stage_dir = Path(model_dir) / STAGE
-        meta, state = load_model(stage_dir, STAGE, spec)
-        with describes_weights(stage_dir):
-            model = {k: v for k, v in meta["model"].items() if k not in ("upstream", "class_weights")}
-            head = RefineConfig.from_dict(model).build()
-            head.load_state_dict(state)
-        upstream, present = dict(meta["model"].get("upstream", {})), upstream_checksums(model_dir)
+        head, upstream = load_head(stage_dir, spec)
+        present = upstream_checksums(model_dir)
         changed = sorted(s for s in set(upstream) | set(present) if upstream.get(s) != present.get(s))
         if changed:
             raise CheckpointError(f"{stage_dir}: trained on the completions of other {', '.join(changed)} weights "
