@@ -1,7 +1,9 @@
 # Stage 1 for the 32-ring sensor on yards (issue 13, item 6): the shipped kitti stage 1 continued on yard scenes of
-# `ring32_measured` (sensor 0.5-1.3 m up; docs/sim_vs_real.md). Started 2026-12-18 at the end of a stop; resumable:
+# `ring32_measured` (sensor 0.5-1.3 m up; docs/sim_vs_real.md), in parts of 1500 steps that fit a session (the
+# first 3000-step run was lost with its machine before it was committed):
 #   olsd train structure --config olsd_ros/configs/structure_yard_ring32.yaml --init-from models/kitti/structure
-#   olsd train structure --config olsd_ros/configs/structure_yard_ring32.yaml --resume      # to continue
+#   olsd train structure --config olsd_ros/configs/structure_yard_ring32.yaml --init-from models/ring32/structure
+#     (each later part, from the committed weights of the one before)
 # Data: olsd synth --preset kitti --sensor ring32_measured --yard 1.0 --seed 500 --sequences 30 --frames 20 \
 #         --gt-every 2 --out data/synth_kitti_yard_train          (train 00-27, val 28-29)
 #       olsd synth --preset kitti --sensor ring32_measured --yard 1.0 --seed 900 --sequences 3 --frames 20 \
@@ -31,7 +33,7 @@ model:
   cond_dropout: 0.15
   eval: {timesteps: [50, 250, 500, 750], samples: 2, steps: 5}
 train:
-  steps: 3000
+  steps: 1500
   batch_size: 4
   lr: 0.0003
   weight_decay: 0.01
