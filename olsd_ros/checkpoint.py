@@ -41,7 +41,7 @@ def sha256_of(path: Path) -> str:
 
 def git_revision(repo: Path | None = None) -> str:
     """The git commit of the source tree (with '-dirty' if modified), or 'unknown'."""
-    cwd = repo or Path(__file__).resolve().parents[2]
+    cwd = repo or Path(__file__).resolve().parents[1]  # the clone holding olsd_ros/
     try:
         rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=cwd, capture_output=True, text=True, timeout=10)
         dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=cwd,

@@ -206,3 +206,18 @@ def test_safetensors_whose_header_length_starts_like_a_pickle_load(tmp_path):
         pytest.fail("no key length gave a header length with low byte 0x80")
     _, loaded = load_model(stage, "segment", "kitti")
     assert torch.equal(loaded["w" * (n + 1)], torch.ones(2))
+
+
+def test_provenance_names_the_commit_of_a_git_clone():
+    """Trained from a clone, a checkpoint records the clone's commit (it recorded 'unknown' for every model
+    until 2026-12-18: the lookup started one folder above the clone)."""
+    import subprocess
+
+    from olsd_ros.checkpoint import git_revision
+
+    root = Path(__file__).resolve().parents[1]
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True)
+    if head.returncode:
+        pytest.skip("the tests do not run from a git clone")
+    assert re.fullmatch(r"[0-9a-f]{40}(-dirty)?", git_revision())
+    assert git_revision().startswith(head.stdout.strip())

@@ -258,3 +258,16 @@ def test_threshold_sweep_scores_what_the_head_gives(tiny_models, capsys):
     assert [r.split("|")[1].strip() for r in rows] == ["input completion", "0.3", "0.7"]
     with pytest.raises(RefineCacheError, match="other models"):
         threshold_scores(head, {**upstream, "vae": "0" * 64}, cache, ["00"], [0.5], progress=False)
+
+
+def test_mirrored_probabilities_are_mirror_equivariant():
+    """Averaged with the mirror image's view, the refinement of a mirrored scene is the mirrored refinement."""
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4, prior=0.5)
+    completion, visibility = random_inputs(7)
+    plain = head.decide(completion, visibility, *head.candidate_probabilities(completion, visibility), 0.5)
+    one = head.decide(completion, visibility, *head.candidate_probabilities(completion, visibility, mirror=True), 0.5)
+    c, v = completion.flip(2), visibility.flip(2)
+    other = head.decide(c, v, *head.candidate_probabilities(c, v, mirror=True), 0.5)
+    assert torch.equal(other, one.flip(2))
+    assert not torch.equal(head.decide(c, v, *head.candidate_probabilities(c, v), 0.5), plain.flip(2))

@@ -15,6 +15,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e.add_argument("--sequences", nargs="+", required=True, help="cached sequences to score (validation ones)")
     e.add_argument("--thresholds", type=float, nargs="+", default=[0.4, 0.45, 0.5, 0.55, 0.6],
                    help="occupancy thresholds (share of probability on the non-empty classes)")
+    e.add_argument("--mirror", action="store_true", help="average with the head's view of the mirror image in y")
     e.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=run_eval)
@@ -31,8 +32,9 @@ def run_eval(args: argparse.Namespace) -> int:
         raise OlsdError(f"--thresholds must lie in (0, 1), got {args.thresholds}")
     head, upstream = load_head(stage_dir(args.head, "refine"))
     scores = threshold_scores(head, upstream, args.cache, args.sequences, args.thresholds,
-                              resolve_device(args.device), progress=not args.quiet)
-    print(f"{args.head} on {args.cache} {' '.join(args.sequences)} (shipped threshold {head.threshold:g})\n")
+                              resolve_device(args.device), progress=not args.quiet, mirror=args.mirror)
+    mirrored = ", mirrored" if args.mirror else ""
+    print(f"{args.head} on {args.cache} {' '.join(args.sequences)}{mirrored} (shipped threshold {head.threshold:g})\n")
     print("| threshold | IoU | mIoU | precision | recall |\n|---|---|---|---|---|")
     for t, s in scores.items():
         name = "input completion" if t is None else f"{t:g}"

@@ -18,7 +18,8 @@ class RefineConfig:
     `reach` how far (voxels in x, y) from the completion's surfaces the head classifies; `prior` the initial
     logit of the input class; `threshold` the share of probability the non-empty classes need for a voxel to be
     occupied; `evidence` the decoder evidence channels the head reads (0: none, 2: P(occupied), P(likeliest
-    class))."""
+    class)); `mirror` whether it decides on the mean of its probabilities for the scene and for the scene's
+    mirror image in y (twice the head's cost; chosen on validation frames with `olsd refine eval --mirror`)."""
 
     grid: Shape3 = (256, 256, 32)
     num_classes: int = 20
@@ -31,6 +32,7 @@ class RefineConfig:
     prior: float = 4.0
     threshold: float = 0.5
     evidence: int = 0
+    mirror: bool = False
 
     def __post_init__(self) -> None:
         factor = 2 ** (len(self.channels) - 1)
@@ -58,4 +60,5 @@ class RefineConfig:
 
     def build(self) -> RefineHead:
         return RefineHead(self.grid[2], self.num_classes, self.embed, self.squeeze, self.channels, self.groups,
-                          self.head_channels, self.reach, self.prior, self.threshold, self.evidence)
+                          self.head_channels, self.reach, self.prior, self.threshold, self.evidence,
+                          self.mirror)

@@ -20,16 +20,18 @@ SCORES = ("iou_completion", "miou", "precision", "recall")
 @torch.no_grad()
 def threshold_scores(head: RefineHead, upstream: dict[str, str], cache: str | Path, sequences: list[str],
                      thresholds: Sequence[float], device: torch.device | str = "cpu",
-                     progress: bool = True) -> dict[float | None, dict[str, float]]:
+                     progress: bool = True, mirror: bool = False) -> dict[float | None, dict[str, float]]:
     """threshold -> SCORES of the head's refinement of every cached frame of `sequences` (whole scenes), and
-    None -> the SCORES of the input completions; RefineCacheError when the cache is not of `upstream`."""
+    None -> the SCORES of the input completions; `mirror`: the head's probabilities averaged with those of the
+    mirror image (RefineHead.candidate_probabilities); RefineCacheError when the cache is not of `upstream`."""
     head = head.to(device).eval()
     frames = RefinePairs(cache, sequences, upstream, augment=False, evidence=bool(head.evidence))
     refined = {t: SSCConfusion(head.num_classes) for t in thresholds}
     given = SSCConfusion(head.num_classes)
     for i in tqdm(range(len(frames)), desc="refine eval", disable=not progress, dynamic_ncols=True):
         completion, visibility, target, *evidence = (a[None].to(device) for a in frames[i])
-        voxels, probs = head.candidate_probabilities(completion, visibility, evidence[0] if evidence else None)
+        e = evidence[0] if evidence else None
+        voxels, probs = head.candidate_probabilities(completion, visibility, e, mirror)
         truth = target.cpu().numpy()
         for t, confusion in refined.items():
             grid = observed(head.decide(completion, visibility, voxels, probs, t), completion, visibility)

@@ -12,7 +12,8 @@ of the completion; the others keep the completion's value, which keeps dense [C,
 With `evidence` channels (2) the head also reads the decoder's confidence per voxel (P(occupied), P(likeliest
 class); vae.model.GraphVAE.to_evidence): added to the embedding before the BEV, and, with the voxel's features,
 through a small MLP to its logits; both start at zero, so a head grown from one without evidence
-(`optional_keys`) first gives what that one gave.
+(`optional_keys`) first gives what that one gave. With `mirror` it decides on the mean of its probabilities for the
+scene and for its mirror image in y (the augmentation it trains with): twice the head's cost.
 
 completion uint8 [B, X, Y, Z] learning ids (IGNORE allowed), visibility uint8 [B, X, Y, Z] {UNKNOWN, FREE,
 OCCUPIED}, evidence uint8 [B, X, Y, Z, evidence] probabilities x 255 (0 outside decoded patches).
@@ -39,10 +40,11 @@ class RefineHead(nn.Module):
 
     def __init__(self, height: int, num_classes: int, embed: int = 4, squeeze: int = 32,
                  channels: Sequence[int] = (16, 32, 48), groups: int = 8, head_channels: int = 4,
-                 reach: int = 2, prior: float = 4.0, threshold: float = 0.5, evidence: int = 0) -> None:
+                 reach: int = 2, prior: float = 4.0, threshold: float = 0.5, evidence: int = 0,
+                 mirror: bool = False) -> None:
         super().__init__()
         self.height, self.num_classes, self.reach, self.features = height, num_classes, reach, head_channels
-        self.threshold, self.evidence = threshold, evidence
+        self.threshold, self.evidence, self.mirror = threshold, evidence, mirror
         self.factor = 2 ** (len(channels) - 1)
         self.embed = nn.Embedding((num_classes + 1) * VISIBILITY_STATES, embed)  # class row num_classes: IGNORE
         self.squeeze = nn.Linear(height * embed, squeeze)  # a 1x1 conv over the BEV, on columns [.., Z * E]
@@ -115,10 +117,21 @@ class RefineHead(nn.Module):
 
     @torch.no_grad()
     def candidate_probabilities(self, completion: torch.Tensor, visibility: torch.Tensor,
-                                evidence: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
-        """(candidate voxels bool [B, X, Y, Z], their class probabilities float [M, C] in row-major order)."""
+                                evidence: torch.Tensor | None = None,
+                                mirror: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
+        """(candidate voxels bool [B, X, Y, Z], their class probabilities float [M, C] in row-major order); with
+        `mirror` the mean of those of the inputs and of their mirror image in y (the mirror the head trains with)."""
         voxels = self.candidates(completion, visibility)
-        return voxels, self.voxel_logits(completion, visibility, voxels, evidence).softmax(1)
+        probs = self.voxel_logits(completion, visibility, voxels, evidence).softmax(1)
+        if not mirror:
+            return voxels, probs
+        flip = (lambda t: None if t is None else t.flip(2))  # noqa: E731
+        mirrored = self.voxel_logits(flip(completion), flip(visibility), flip(voxels), flip(evidence)).softmax(1)
+        rows = torch.full(voxels.shape, -1, dtype=torch.long, device=voxels.device)
+        rows[voxels] = torch.arange(probs.shape[0], device=voxels.device)
+        back = torch.empty_like(mirrored)
+        back[flip(rows)[flip(voxels)]] = mirrored  # row i of the mirror image is voxel flip(rows)[..] of the input
+        return voxels, (probs + back) / 2
 
     def decide(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor, probs: torch.Tensor,
                threshold: float | None = None) -> torch.Tensor:
@@ -134,10 +147,11 @@ class RefineHead(nn.Module):
     @torch.no_grad()
     def refine(self, completion: torch.Tensor, visibility: torch.Tensor,
                evidence: torch.Tensor | None = None) -> torch.Tensor:
-        """uint8 [B, X, Y, Z]: `decide` at the head's threshold. At threshold 0.5 this recalls more than the
-        argmax over all classes (where empty competes with each class alone): +0.8 IoU on the validation frames
-        of the first kitti head; `olsd refine eval` scores a range of thresholds."""
-        voxels, probs = self.candidate_probabilities(completion, visibility, evidence)
+        """uint8 [B, X, Y, Z]: `decide` at the head's threshold, on the mirror-averaged probabilities if
+        `mirror`. At threshold 0.5 this recalls more than the argmax over all classes (where empty competes with
+        each class alone): +0.8 IoU on the validation frames of the first kitti head; `olsd refine eval` scores a
+        range of thresholds."""
+        voxels, probs = self.candidate_probabilities(completion, visibility, evidence, self.mirror)
         return self.decide(completion, visibility, voxels, probs)
 
 
