@@ -246,7 +246,9 @@ def test_threshold_sweep_scores_what_the_head_gives(tiny_models, capsys):
     cache = tiny_models.parent / "refine_cache"
     scores = threshold_scores(head, upstream, cache, ["00", "01"], [0.05, head.threshold, 0.95], progress=False)
     confusion = SSCConfusion(head.num_classes)
-    for completion, visibility, target in RefinePairs(cache, ["00", "01"], upstream, augment=False):
+    pairs = RefinePairs(cache, ["00", "01"], upstream, augment=False)
+    for i in range(len(pairs)):  # not `for .. in pairs`: virtual indices wrap around and never end
+        completion, visibility, target = pairs[i]
         c, v = completion[None], visibility[None]
         confusion.add(observed(head.refine(c, v), c, v).numpy(), target[None].numpy())
     assert scores[head.threshold]["iou_completion"] == pytest.approx(confusion.scores()["iou_completion"])
