@@ -256,7 +256,7 @@ def test_threshold_sweep_scores_what_the_head_gives(tiny_models, capsys):
     assert scores[0.05]["recall"] >= scores[head.threshold]["recall"] >= scores[0.95]["recall"]
     assert main(["refine", "eval", "--head", str(tiny_models), "--cache", str(cache), "--sequences", "00",
                  "--thresholds", "0.3", "0.7", "--quiet"]) == 0
-    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ")][2:]
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| ")][1:]  # after the header
     assert [r.split("|")[1].strip() for r in rows] == ["input completion", "0.3", "0.7"]
     with pytest.raises(RefineCacheError, match="other models"):
         threshold_scores(head, {**upstream, "vae": "0" * 64}, cache, ["00"], [0.5], progress=False)
