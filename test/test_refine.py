@@ -273,3 +273,23 @@ def test_mirrored_probabilities_are_mirror_equivariant():
     other = head.decide(c, v, *head.candidate_probabilities(c, v, mirror=True), 0.5)
     assert torch.equal(other, one.flip(2))
     assert not torch.equal(head.decide(c, v, *head.candidate_probabilities(c, v), 0.5), plain.flip(2))
+
+
+def test_mirrored_logits_are_those_of_the_mirror_image():
+    """The mirrored view reuses the input's candidate rows: each row's logits are those the head gives the same
+    voxel in the flipped scene (evidence read too)."""
+    torch.manual_seed(1)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4, prior=0.5, evidence=2)
+    with torch.no_grad():
+        for w in (*head.evidence_embed.parameters(), *head.evidence_logits.parameters()):
+            w.normal_()
+    completion, visibility = random_inputs(3)
+    evidence = torch.randint(0, 256, (*SHAPE, 2), generator=torch.Generator().manual_seed(4)).to(torch.uint8)
+    voxels = head.candidates(completion, visibility)
+    with torch.no_grad():
+        mirrored = head.voxel_logits(completion, visibility, voxels, evidence, mirrored=True)
+        flipped = head.voxel_logits(completion.flip(2), visibility.flip(2), voxels.flip(2), evidence.flip(2))
+    on_grid = torch.zeros(*SHAPE, 20)
+    on_grid[voxels.flip(2)] = flipped
+    assert torch.allclose(mirrored, on_grid.flip(2)[voxels], atol=1e-5)
+    assert not torch.allclose(mirrored, head.voxel_logits(completion, visibility, voxels, evidence), atol=1e-3)

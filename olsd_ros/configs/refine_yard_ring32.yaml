@@ -1,8 +1,8 @@
 # The refinement head for the 32-ring sensor on yards (issue 13, item 6): the shipped kitti head continued on the
-# completions of the yard pipeline (models/kitti with the yard stage 1 of structure_yard_ring32.yaml), on yards
-# no stage saw:
+# completions of the yard pipeline (models/kitti with the yard stage 1 of structure_yard_ring32.yaml, committed as
+# models/ring32/structure), on yards no stage saw:
 #   mkdir -p runs/ring32 && cp -r models/kitti/vae models/kitti/latent models/kitti/segment \
-#     models/kitti/defaults.yaml runs/ring32/ && cp -r runs/structure_yard_ring32/model runs/ring32/structure
+#     models/kitti/defaults.yaml runs/ring32/ && cp -r models/ring32/structure runs/ring32/structure
 #   olsd train refine --config olsd_ros/configs/refine_yard_ring32.yaml --init-from models/kitti/refine
 # Data: olsd synth --preset kitti --sensor ring32_measured --yard 1.0 --seed 600 --sequences 16 --frames 20 \
 #         --gt-every 2 --out data/synth_kitti_yard_head        (train 00-13, val 14-15)

@@ -91,8 +91,13 @@ class RefineHead(nn.Module):
         """bool [B, X, Y, Z]: the voxels the head classifies (module doc)."""
         return candidates(completion, visibility, self.reach)
 
-    def lifted(self, ids: torch.Tensor, visibility: torch.Tensor, evidence: torch.Tensor | None = None) -> torch.Tensor:
-        """float [B * X * Y * Z, head_channels] (row-major voxels): the per-voxel features before their ReLU."""
+    def lifted(self, ids: torch.Tensor, visibility: torch.Tensor, evidence: torch.Tensor | None = None,
+               mirrored: bool = False) -> torch.Tensor:
+        """float [B * X * Y * Z, head_channels] (row-major voxels): the per-voxel features before their ReLU;
+        `mirrored`: those the head gives the mirror image in y, mapped back to the input's voxels."""
+        if mirrored:
+            flipped = self.lifted(ids.flip(2), visibility.flip(2), None if evidence is None else evidence.flip(2))
+            return flipped.reshape(*ids.shape, self.features).flip(2).reshape(-1, self.features)
         x = self.embed(ids * VISIBILITY_STATES + visibility.to(torch.int32).clamp_max(VISIBILITY_STATES - 1))
         if self.evidence:
             x = x + self.evidence_embed(_probabilities(evidence))
@@ -101,14 +106,15 @@ class RefineHead(nn.Module):
         return self.lift(self.unet(bev).permute(0, 2, 3, 1)).reshape(-1, self.features)  # (z, feature) order
 
     def voxel_logits(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor,
-                     evidence: torch.Tensor | None = None) -> torch.Tensor:
+                     evidence: torch.Tensor | None = None, mirrored: bool = False) -> torch.Tensor:
         """Class logits [M, C] at the True voxels of bool voxels [B, X, Y, Z] (row-major order), the input-class
-        prior included; only those M rows are activated and classified."""
+        prior included; only those M rows are activated and classified. `mirrored`: the logits the head gives
+        these voxels in the mirror image of the scene in y."""
         self.check(completion, visibility, evidence)
         ids = self.classes(completion)
         rows = voxels.reshape(-1).nonzero().squeeze(1)
         prior = (self.class_prior.weight + self.classifier.bias).index_select(0, ids.reshape(-1)[rows])
-        features = F.relu(self.lifted(ids, visibility, evidence).index_select(0, rows))
+        features = F.relu(self.lifted(ids, visibility, evidence, mirrored).index_select(0, rows))
         logits = torch.addmm(prior, features, self.classifier.weight.t())
         if self.evidence:
             local = _probabilities(evidence.reshape(-1, self.evidence).index_select(0, rows))
@@ -123,15 +129,9 @@ class RefineHead(nn.Module):
         `mirror` the mean of those of the inputs and of their mirror image in y (the mirror the head trains with)."""
         voxels = self.candidates(completion, visibility)
         probs = self.voxel_logits(completion, visibility, voxels, evidence).softmax(1)
-        if not mirror:
-            return voxels, probs
-        flip = (lambda t: None if t is None else t.flip(2))  # noqa: E731
-        mirrored = self.voxel_logits(flip(completion), flip(visibility), flip(voxels), flip(evidence)).softmax(1)
-        rows = torch.full(voxels.shape, -1, dtype=torch.long, device=voxels.device)
-        rows[voxels] = torch.arange(probs.shape[0], device=voxels.device)
-        back = torch.empty_like(mirrored)
-        back[flip(rows)[flip(voxels)]] = mirrored  # row i of the mirror image is voxel flip(rows)[..] of the input
-        return voxels, (probs + back) / 2
+        if mirror:
+            probs = (probs + self.voxel_logits(completion, visibility, voxels, evidence, mirrored=True).softmax(1)) / 2
+        return voxels, probs
 
     def decide(self, completion: torch.Tensor, visibility: torch.Tensor, voxels: torch.Tensor, probs: torch.Tensor,
                threshold: float | None = None) -> torch.Tensor:

@@ -30,6 +30,7 @@ from olsd_ros.eval.metrics import SSCConfusion
 from olsd_ros.refine.cache import build_refine_cache
 from olsd_ros.refine.config import RefineConfig
 from olsd_ros.refine.dataset import Item, RefinePairs
+from olsd_ros.refine.evaluate import SCORES
 from olsd_ros.refine.model import RefineHead, candidates, observed
 from olsd_ros.refine.pretrained import upstream_checksums
 from olsd_ros.spec import get_spec
@@ -130,9 +131,8 @@ class RefineTask:
             given.add(completion.numpy(), target.numpy())
             added += int(((grid > 0) & (completion == 0) & (target == IGNORE)).sum())
             occupied += int((grid > 0).sum())
-        keys = ("iou_completion", "miou", "precision", "recall")
         a, b = refined.scores(), given.scores()
-        return {**{k: a[k] for k in keys}, **{f"input_{k}": b[k] for k in keys[:2]},
+        return {**{k: a[k] for k in SCORES}, **{f"input_{k}": b[k] for k in SCORES[:2]},
                 "unscored_added": added / max(occupied, 1)}
 
     def model_config(self) -> dict[str, Any]:
