@@ -293,3 +293,14 @@ def test_mirrored_logits_are_those_of_the_mirror_image():
     on_grid[voxels.flip(2)] = flipped
     assert torch.allclose(mirrored, on_grid.flip(2)[voxels], atol=1e-5)
     assert not torch.allclose(mirrored, head.voxel_logits(completion, visibility, voxels, evidence), atol=1e-3)
+
+
+def test_deeper_head_starts_from_a_three_level_heads_weights():
+    """A four-level head takes every weight of a three-level one; only its fourth level keeps its random start."""
+    old = RefineHead(8, 20, channels=(4, 8, 12), groups=4)
+    new = RefineHead(8, 20, channels=(4, 8, 12, 16), groups=4)
+    missing, unexpected = new.load_state_dict(old.state_dict(), strict=False)
+    assert not unexpected and set(missing) == set(new.optional_keys)
+    assert {k.split(".")[2] for k in new.optional_keys} == {"2"}  # unet.downs.2 / unet.ups.2 only
+    assert all(torch.equal(new.state_dict()[k], v) for k, v in old.state_dict().items())
+    assert not RefineHead(8, 20, channels=(4, 8, 12), groups=4).optional_keys

@@ -33,6 +33,7 @@ from olsd_ros.taxonomy import IGNORE
 
 VISIBILITY_STATES = 3
 EVIDENCE_HIDDEN = 16
+GROWN_FROM_LEVELS = 3  # the U-Net depth of the heads a deeper one may be grown from (optional_keys)
 
 
 class RefineHead(nn.Module):
@@ -66,8 +67,12 @@ class RefineHead(nn.Module):
 
     @property
     def optional_keys(self) -> tuple[str, ...]:
-        """State-dict keys a head without evidence lacks (they keep their zero start when grown from one)."""
-        return tuple(k for k in self.state_dict() if k.startswith("evidence_"))
+        """State-dict keys a head grown from a smaller one may lack; they keep their start: the evidence layers
+        (zero, so the grown head first gives what the smaller one gave) and the U-Net's levels below its first
+        three (random: a warm start, not the same head; the sizes of the levels both have must agree)."""
+        levels = range(GROWN_FROM_LEVELS - 1, len(self.unet.downs))
+        deeper = tuple(f"unet.{part}.{i}." for part in ("downs", "ups") for i in levels)
+        return tuple(k for k in self.state_dict() if k.startswith(("evidence_", *deeper)))
 
     def check(self, completion: torch.Tensor, visibility: torch.Tensor, evidence: torch.Tensor | None) -> None:
         """ValueError unless both are [B, X, Y, height] with X, Y divisible by the U-Net's factor, and evidence
