@@ -78,6 +78,20 @@ def test_loss_reads_only_uncarved_scored_voxels():
     assert not torch.allclose(refine_loss(head, completion, visibility, changed), base)
 
 
+def test_a_crop_without_scored_voxels_gives_the_keep_term_alone():
+    """No scored candidate (an unseen corner): the loss is finite, the keep term only, and its gradient too."""
+    torch.manual_seed(0)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4)
+    completion, visibility = random_inputs(4)
+    completion[completion == IGNORE] = 3
+    target = torch.full(SHAPE, IGNORE, dtype=torch.uint8)
+    assert float(refine_loss(head, completion, visibility, target)) == 0.0
+    loss = refine_loss(head, completion, visibility, target, torch.ones(20), keep_weight=0.5)
+    loss.backward()
+    assert torch.isfinite(loss) and float(loss) > 0
+    assert all(torch.isfinite(p.grad).all() for p in head.parameters() if p.grad is not None)
+
+
 def test_keep_term_pulls_unscored_candidates_toward_the_completion():
     """keep_weight adds CE toward the completion's class where the target is IGNORE: 0 leaves the loss as it
     was; > 0 adds keep_weight x that CE."""

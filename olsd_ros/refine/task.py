@@ -56,7 +56,10 @@ def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.T
     voxels = scored | kept
     logits = model.voxel_logits(completion, visibility, voxels, evidence)
     is_scored = scored[voxels]
-    loss = F.cross_entropy(logits[is_scored], target[voxels][is_scored].long(), weight=weights)
+    if bool(is_scored.any()):
+        loss = F.cross_entropy(logits[is_scored], target[voxels][is_scored].long(), weight=weights)
+    else:  # a crop without scored candidates (e.g. an empty corner of a yard): the weighted mean would be 0 / 0
+        loss = logits.sum() * 0.0
     if bool(kept.any()):
         loss = loss + keep_weight * F.cross_entropy(logits[~is_scored], completion[voxels][~is_scored].long())
     return loss
