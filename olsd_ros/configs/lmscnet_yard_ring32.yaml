@@ -1,6 +1,6 @@
 # The LMSCNet-style baseline for the 32-ring sensor on yards (issue 13, item 6): the shipped kitti baseline
 # continued on the pairs of both our yard stages (stage 1's yards and the refinement head's), for at least their
-# wall clock:
+# wall clock (stage 1 2138 s, the head's cache 119 s and run 1363 s; 3300 steps take about 3600-3900 s here):
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_yard_ring32.yaml --init-from models/kitti/lmscnet
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_yard_ring32.yaml --resume      # to continue
 # Data (the commands of the first two are in structure_yard_ring32.yaml and refine_yard_ring32.yaml):
@@ -26,7 +26,7 @@ model:
   head_channels: 4                # features per voxel of the 3D head
   head_dilations: [1]             # one residual 3x3x3 conv per entry
 train:
-  steps: 5000
+  steps: 3300
   batch_size: 2
   lr: 0.0005
   weight_decay: 0.01
@@ -34,7 +34,7 @@ train:
   grad_clip: 1.0
   ema_decay: 0.99
   num_workers: 1
-  eval_every: 500
+  eval_every: 550
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
