@@ -85,10 +85,10 @@ def test_a_crop_without_scored_voxels_gives_the_keep_term_alone():
     completion, visibility = random_inputs(4)
     completion[completion == IGNORE] = 3
     target = torch.full(SHAPE, IGNORE, dtype=torch.uint8)
-    assert float(refine_loss(head, completion, visibility, target)) == 0.0
+    assert refine_loss(head, completion, visibility, target).item() == 0.0
     loss = refine_loss(head, completion, visibility, target, torch.ones(20), keep_weight=0.5)
     loss.backward()
-    assert torch.isfinite(loss) and float(loss) > 0
+    assert torch.isfinite(loss) and loss.item() > 0
     assert all(torch.isfinite(p.grad).all() for p in head.parameters() if p.grad is not None)
 
 
