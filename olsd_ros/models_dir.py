@@ -17,6 +17,9 @@ is 1 + 1: both conditional stages predict x0 and their one-step estimate is the 
 further step buys); the indoor models' is 3 + 3 (their stage 2 predicts noise: 52.8 at 1 + 1, 58.2 at 3 + 3)."""
 FALLBACK_STEPS = 1
 DEFAULTS_FILE = "defaults.yaml"
+SHARED_STAGES_FILE = "stages.yaml"
+"""A model dir may take some stages from another one: `stages.yaml` beside its own stages maps a stage name to
+that stage's folder, relative to the model dir (models/ring32: vae: ../kitti/vae), instead of a copy."""
 MASK_MODES = ("occupied", "tristate")
 COMPLETION_MASK_MODE = "tristate"
 """What the scan pins in the shipped setting: hit voxels and ray-carved free voxels (projective carving,
@@ -46,12 +49,46 @@ def default_model_dir(scene: str) -> Path:
     return shipped_models_root() / scene
 
 
-def check_model_dir(model_dir: str | Path) -> Path:
-    """The model dir if it holds every stage (`<stage>/config.yaml`); OlsdError naming what is missing."""
+def _shared_stages(model_dir: Path) -> dict[str, Path]:
+    """stage -> folder of the stages `model_dir/stages.yaml` takes from another model dir ({} without the file);
+    OlsdError on a malformed file."""
+    import yaml
+
+    path = model_dir / SHARED_STAGES_FILE
+    if not path.is_file():
+        return {}
+    try:
+        entries = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise OlsdError(f"{path}: not valid YAML ({exc})") from None
+    if not isinstance(entries, dict) or not all(isinstance(v, str) for v in entries.values()):
+        raise OlsdError(f"{path}: needs `stage: folder` lines (a folder relative to {model_dir}), got {entries!r}")
+    return {str(k): model_dir / v for k, v in entries.items()}
+
+
+def stage_path(model_dir: str | Path, stage: str) -> Path:
+    """The folder of `stage` of a pipeline model dir: `model_dir/stage`, or the folder stages.yaml names for it
+    (which must hold config.yaml); OlsdError where both exist or the named folder has no config."""
     model_dir = Path(model_dir)
-    missing = [s for s in STAGES if not (model_dir / s / "config.yaml").is_file()]
+    own, shared = model_dir / stage, _shared_stages(model_dir).get(stage)
+    if shared is None:
+        return own
+    if (own / "config.yaml").is_file():
+        raise OlsdError(f"{model_dir}: stage {stage} is both in {own} and named in {SHARED_STAGES_FILE} "
+                        f"({shared}); remove one of the two")
+    if not (shared / "config.yaml").is_file():
+        raise OlsdError(f"{model_dir / SHARED_STAGES_FILE}: stage {stage} names {shared}, which holds no "
+                        "config.yaml; fix the path (relative to the model dir) or put the stage there")
+    return shared
+
+
+def check_model_dir(model_dir: str | Path) -> Path:
+    """The model dir if it holds every stage (`<stage>/config.yaml`, its own or named in stages.yaml); OlsdError
+    naming what is missing."""
+    model_dir = Path(model_dir)
+    missing = [s for s in STAGES if not (stage_path(model_dir, s) / "config.yaml").is_file()]
     if missing:
-        absent = (f" (missing {', '.join(str(model_dir / s / 'config.yaml') for s in missing)})"
+        absent = (f" (missing {', '.join(str(stage_path(model_dir, s) / 'config.yaml') for s in missing)})"
                   if model_dir.is_dir() else " (the directory does not exist)")
         raise OlsdError(
             f"model dir {model_dir} lacks the stage(s) {', '.join(missing)}{absent} (each needs <stage>/config.yaml "
@@ -61,11 +98,12 @@ def check_model_dir(model_dir: str | Path) -> Path:
 
 
 def stage_dir(path: str | Path, stage: str) -> Path:
-    """The stage directory of `stage` given either that directory or a pipeline model dir holding `stage/`
-    (e.g. models/kitti -> models/kitti/vae); `path` itself when neither holds a config (the loader names it)."""
+    """The stage directory of `stage` given either that directory or a pipeline model dir holding `stage/` or
+    naming it in stages.yaml (e.g. models/kitti -> models/kitti/vae); `path` itself when neither holds a config
+    (the loader names it)."""
     path = Path(path)
-    if not (path / "config.yaml").is_file() and (path / stage / "config.yaml").is_file():
-        return path / stage
+    if not (path / "config.yaml").is_file() and (stage_path(path, stage) / "config.yaml").is_file():
+        return stage_path(path, stage)
     return path
 
 

@@ -36,8 +36,10 @@ from olsd_ros.models_dir import (
     AUTO_CONDITIONING,
     CONDITIONING_MODES,
     FALLBACK_STEPS,
+    STAGES,
     check_model_dir,
     default_steps,
+    stage_path,
 )
 from olsd_ros.octree.graphs import OctreeGraphs
 from olsd_ros.options import DEFAULT_OPTIONS, SamplingOptions
@@ -106,26 +108,28 @@ class CompletionPipeline:
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
                         spec_name: str | None = None) -> CompletionPipeline:
-        """Load `model_dir/{vae,structure,latent}` (of the preset `spec_name` if given, e.g. "kitti");
+        """Load `model_dir/{vae,structure,latent}` and the optional segment/ and refine/ (their own folders or
+        those stages.yaml names; of the preset `spec_name` if given, e.g. "kitti");
         CheckpointError / OlsdError naming the file and what is wrong."""
         model_dir = check_model_dir(model_dir)
         dev = resolve_device(device)
-        with describes_weights(model_dir / "structure"):
-            structure = StructureModel.from_pretrained(model_dir / "structure", dev, spec_name)
+        dirs = {s: stage_path(model_dir, s) for s in (*STAGES, SEGMENT_STAGE, REFINE_STAGE)}
+        with describes_weights(dirs["structure"]):
+            structure = StructureModel.from_pretrained(dirs["structure"], dev, spec_name)
             spec = get_spec(str(structure.spec))
-        with describes_weights(model_dir / "vae"):
-            vae = load_vae(model_dir / "vae", dev, spec.name)
-        with describes_weights(model_dir / "latent"):
-            latent = LatentModel.from_pretrained(model_dir / "latent", dev, spec.name)
-        latent.check_vae(model_dir / "vae")
+        with describes_weights(dirs["vae"]):
+            vae = load_vae(dirs["vae"], dev, spec.name)
+        with describes_weights(dirs["latent"]):
+            latent = LatentModel.from_pretrained(dirs["latent"], dev, spec.name)
+        latent.check_vae(dirs["vae"])
         if vae.cfg.depth_stop != LATENT_DEPTH:
-            raise CheckpointError(f"{model_dir / 'vae'}: the pipeline needs a VAE with depth_stop {LATENT_DEPTH} "
+            raise CheckpointError(f"{dirs['vae']}: the pipeline needs a VAE with depth_stop {LATENT_DEPTH} "
                                   f"(latents on stage 1's depth-5 graph), got {vae.cfg.depth_stop}")
         segmenter = None
-        if (model_dir / SEGMENT_STAGE / "config.yaml").is_file():
-            segmenter = Segmenter.from_pretrained(model_dir / SEGMENT_STAGE, dev, spec.name)
+        if (dirs[SEGMENT_STAGE] / "config.yaml").is_file():
+            segmenter = Segmenter.from_pretrained(dirs[SEGMENT_STAGE], dev, spec.name)
         refiner = None
-        if (model_dir / REFINE_STAGE / "config.yaml").is_file():
+        if (dirs[REFINE_STAGE] / "config.yaml").is_file():
             refiner = Refiner.from_pretrained(model_dir, dev, spec.name)
         return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir), refiner)
 

@@ -127,6 +127,15 @@ def test_loss_skips_ignored_voxels_and_weights_classes():
     assert torch.allclose(ssc_loss(logits, target), F.cross_entropy(flat, t))
 
 
+def test_a_crop_without_scored_voxels_gives_a_zero_loss_and_gradient():
+    logits = torch.randn(1, 4, 6, 6, 3, requires_grad=True)
+    target = torch.full((1, 6, 6, 3), IGNORE, dtype=torch.uint8)
+    loss = ssc_loss(logits, target, torch.ones(4))
+    loss.backward()
+    assert loss.item() == 0.0
+    assert logits.grad is not None and not logits.grad.any()
+
+
 def test_dataset_pairs_scan_occupancy_with_scored_targets(data_root):
     plain = ScanCompletionDataset(data_root, ["00"], KITTI, augment=False)
     occ, target = plain[1]

@@ -175,6 +175,13 @@ def test_shipped_models_load_without_any_unpickling(monkeypatch):
     assert pipeline.spec.name == "kitti" and sum(p.numel() for p in pipeline.structure.unet.parameters()) > 1000
 
 
+def test_the_ring32_models_load_with_kitti_stages_named_in_stages_yaml():
+    ring32 = SHIPPED.parent / "ring32"
+    pipeline = CompletionPipeline.from_pretrained(ring32, "cpu")  # refuses its head if kitti's stages changed
+    assert pipeline.refiner is not None and pipeline.segmenter is not None
+    assert not (ring32 / "vae").exists() and pipeline.spec.name == "kitti"
+
+
 def test_no_unpickling_call_anywhere_in_the_package():
     pattern = re.compile(r"\btorch\.load\b|\bimport pickle\b|\bpickle\.|\bjoblib\b|allow_pickle|\bjit\.load\b|"
                          r"\bdill\b|weights_only")

@@ -107,6 +107,50 @@ def test_missing_stage_is_named(models, tmp_path):
         CompletionPipeline.from_pretrained(broken, "cpu")
 
 
+def _sharing_dir(models: Path, root: Path, shared: dict[str, str]) -> Path:
+    """root/own: the stages of `models` not in `shared` copied, the others named in stages.yaml."""
+    import shutil
+
+    import yaml
+
+    own = root / "own"
+    for stage in ("vae", "structure", "latent", "segment", "refine"):
+        if stage not in shared:
+            shutil.copytree(models / stage, own / stage)
+    (own / "stages.yaml").write_text(yaml.safe_dump(shared))
+    return own
+
+
+def test_a_model_dir_takes_stages_named_in_stages_yaml(models, pipeline, scan, tmp_path):
+    import os
+
+    rel = os.path.relpath(models, tmp_path / "own")
+    own = _sharing_dir(models, tmp_path, {s: f"{rel}/{s}" for s in ("vae", "latent", "segment")})
+    shared = CompletionPipeline.from_pretrained(own, "cpu")
+    assert shared.segmenter is not None and shared.refiner is not None  # the head's upstream checksums match
+    points, _ = scan
+    a = shared.complete(points, None, SamplingOptions(2, 2, seed=3))
+    b = pipeline.complete(points, None, SamplingOptions(2, 2, seed=3))
+    assert "refine" in a.timings_ms and np.array_equal(a.grid, b.grid)
+
+
+@pytest.mark.parametrize("fault", ["missing folder", "also own", "not a mapping"])
+def test_a_bad_stages_yaml_is_named(models, tmp_path, fault):
+    import os
+
+    rel = os.path.relpath(models, tmp_path / "own")
+    shared = {"vae": f"{rel}/nothing"} if fault == "missing folder" else {"vae": f"{rel}/vae"}
+    own = _sharing_dir(models, tmp_path, shared)
+    if fault == "also own":
+        import shutil
+
+        shutil.copytree(models / "vae", own / "vae")
+    if fault == "not a mapping":
+        (own / "stages.yaml").write_text("- vae\n")
+    with pytest.raises(OlsdError, match="stages.yaml"):
+        CompletionPipeline.from_pretrained(own, "cpu")
+
+
 def test_cli_complete_generate_extend(models, kitti_seq, tmp_path):
     out = tmp_path / "000000.label"
     assert main(["complete", str(kitti_seq / "velodyne" / "000000.bin"), "--labels",

@@ -17,6 +17,7 @@ from typing import Any
 import yaml
 
 from olsd_ros.errors import OlsdError
+from olsd_ros.models_dir import stage_path
 from olsd_ros.spec import get_spec
 
 
@@ -172,8 +173,8 @@ def check_paths(cfg: BenchConfig, scenes: tuple[str, ...]) -> list[str]:
     missing, notes = [], []
     for s in (cfg.scene(n) for n in scenes):
         for stage in ("vae", "structure", "latent"):
-            if not (Path(s.models) / stage / "config.yaml").is_file():
-                missing.append(f"{s.name}: model stage {Path(s.models) / stage} (train it: olsd train {stage})")
+            if not (stage_path(s.models, stage) / "config.yaml").is_file():
+                missing.append(f"{s.name}: model stage {stage_path(s.models, stage)} (train it: olsd train {stage})")
         for seq in s.sequences:
             if not (Path(s.data) / "sequences" / seq / "voxels").is_dir():
                 missing.append(f"{s.name}: held-out sequence {Path(s.data) / 'sequences' / seq} with voxels/ "

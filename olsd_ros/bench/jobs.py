@@ -22,6 +22,7 @@ import yaml
 
 from olsd_ros.bench.config import BenchConfig, Scene, Setting
 from olsd_ros.data.atomic import atomic_path
+from olsd_ros.models_dir import stage_path
 
 
 @dataclass(frozen=True)
@@ -47,7 +48,7 @@ def _olsd(scene: Scene, setting: Setting, *extra: str) -> tuple[str, ...]:
 
 def _conditional(scene: Scene) -> bool:
     """Whether the scene's structure model is scan-conditioned (its config names condition channels)."""
-    config = Path(scene.models) / "structure" / "config.yaml"
+    config = stage_path(scene.models, "structure") / "config.yaml"
     return config.is_file() and bool((yaml.safe_load(config.read_text()).get("model") or {}).get("condition"))
 
 
@@ -67,9 +68,9 @@ def scene_entries(cfg: BenchConfig, scene: Scene, with_lmscnet: bool) -> dict[st
                                                                  "--min-seen", "0.5"), *seed)
     else:
         rows[f"olsd {cfg.default}, min-seen 0.5"] = (*_olsd(scene, default, "--min-seen", "0.5"), *seed)
-    if (Path(scene.models) / "segment" / "config.yaml").is_file():
+    if (stage_path(scene.models, "segment") / "config.yaml").is_file():
         rows[f"olsd {cfg.default}, no front end"] = (*_olsd(scene, default, "--no-segment"), *seed)
-    if (Path(scene.models) / "refine" / "config.yaml").is_file():
+    if (stage_path(scene.models, "refine") / "config.yaml").is_file():
         rows[f"olsd {cfg.default}, no refine head"] = (*_olsd(scene, default, "--no-refine"), *seed)
     rows[f"olsd {cfg.quality}"] = (*_olsd(scene, quality), *seed)
     rows[f"olsd {cfg.default}, hits only"] = (*_olsd(scene, default, "--mask-mode", "occupied"), *seed)

@@ -180,8 +180,11 @@ class LMSCNet(nn.Module):
 
 def ssc_loss(logits: torch.Tensor, target: torch.Tensor, weights: torch.Tensor | None = None,
              ignore_index: int = 255) -> torch.Tensor:
-    """Class-weighted cross-entropy of logits [B, C, X, Y, Z] against target [B, X, Y, Z], skipping `ignore_index`."""
+    """Class-weighted cross-entropy of logits [B, C, X, Y, Z] against target [B, X, Y, Z], skipping `ignore_index`;
+    0 (with a zero gradient) where no voxel is scored, e.g. a crop of an empty yard corner (the mean would be 0 / 0)."""
     flat = logits.movedim(1, -1).reshape(-1, logits.shape[1])
+    if not bool((target != ignore_index).any()):
+        return flat.sum() * 0.0
     return F.cross_entropy(flat, target.reshape(-1).long(), weight=weights, ignore_index=ignore_index)
 
 

@@ -9,6 +9,7 @@ import torch
 
 from olsd_ros.checkpoint import CheckpointError, describes_weights, load_model, read_config
 from olsd_ros.config import resolve_device
+from olsd_ros.models_dir import stage_path
 from olsd_ros.refine.config import RefineConfig
 from olsd_ros.refine.model import RefineHead, observed
 
@@ -18,9 +19,8 @@ UPSTREAM_STAGES = ("vae", "structure", "latent", "segment")
 
 def upstream_checksums(model_dir: str | Path) -> dict[str, str]:
     """stage -> weights sha256 of the pipeline stages of `model_dir` a completion depends on."""
-    model_dir = Path(model_dir)
-    return {s: str(read_config(model_dir / s)["weights"]["sha256"])
-            for s in UPSTREAM_STAGES if (model_dir / s / "config.yaml").is_file()}
+    dirs = {s: stage_path(model_dir, s) for s in UPSTREAM_STAGES}
+    return {s: str(read_config(d)["weights"]["sha256"]) for s, d in dirs.items() if (d / "config.yaml").is_file()}
 
 
 def load_head(stage_dir: str | Path, spec: str | None = None) -> tuple[RefineHead, dict[str, str]]:
@@ -43,9 +43,9 @@ class Refiner:
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: torch.device | str = "cpu",
                         spec: str | None = None) -> Refiner:
-        """Load `model_dir/refine`; CheckpointError when it does not fit or was trained on the completions of
-        other stage models than those of `model_dir`."""
-        stage_dir = Path(model_dir) / STAGE
+        """Load `model_dir/refine` (or the one stages.yaml names); CheckpointError when it does not fit or was
+        trained on the completions of other stage models than those of `model_dir`."""
+        stage_dir = stage_path(model_dir, STAGE)
         head, upstream = load_head(stage_dir, spec)
         present = upstream_checksums(model_dir)
         changed = sorted(s for s in set(upstream) | set(present) if upstream.get(s) != present.get(s))
