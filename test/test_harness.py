@@ -143,6 +143,27 @@ def test_scan_baseline_with_and_without_labels(seq, kitti_seq, tmp_path, capsys)
         run_cli([str(kitti_seq), "--method", "scan", "--out", str(tmp_path / "real")])
 
 
+def test_report_pools_runs_by_summing_their_confusions(seq, tmp_path, capsys):
+    from olsd_ros.cli.main import main
+    from olsd_ros.eval.report import pooled
+
+    assert run_cli([str(seq), "--method", "scan", "--out", str(tmp_path / "a"), "--quiet", "--frames", "1"]) == 0
+    assert run_cli([str(seq), "--method", "scan", "--out", str(tmp_path / "b"), "--quiet"]) == 0
+    reports = [json.loads((tmp_path / r / "report.json").read_text()) for r in "ab"]
+    merged = pooled([tmp_path / r / "report.json" for r in "ab"], KITTI.taxonomy.class_names)
+    assert (merged.confusion.matrix == np.add(*(np.asarray(r["confusion"]) for r in reports))).all()
+    assert merged.summary()["scored"] == 3 and merged.summary()["iou"] != reports[1]["summary"]["iou"]
+    capsys.readouterr()
+    assert main(["report", str(tmp_path / "a"), str(tmp_path / "b"), "--json", str(tmp_path / "p.json")]) == 0
+    assert "3 scored" in capsys.readouterr().out
+    assert json.loads((tmp_path / "p.json").read_text())["iou"] == pytest.approx(merged.summary()["iou"])
+    assert run_cli([str(seq), "--method", "scan", "--use-labels", "--out", str(tmp_path / "c"), "--quiet"]) == 0
+    assert main(["report", str(tmp_path / "a"), str(tmp_path / "c")]) == 2  # another setting: refused, named
+    err = capsys.readouterr().err
+    assert "another setting" in err and "use_labels" in err
+    assert main(["report", str(tmp_path / "a"), str(tmp_path / "missing")]) == 2
+
+
 def test_bag_input_matched_to_ground_truth_by_index(seq, tmp_path):
     bag = write_kitti_bag(seq, tmp_path / "bag", progress=False)
     from_bag = evaluate(EvalSettings(str(bag), str(tmp_path / "b"), "scan", png_every=0,

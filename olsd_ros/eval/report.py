@@ -111,6 +111,34 @@ class Report:
         return out
 
 
+POOL_IGNORES = ("input", "frames", "ground_truth")
+"""Setting keys that may differ between the runs `pooled` adds up (one run per sequence of a held-out set)."""
+
+
+def pooled(paths: list[Path], class_names: tuple[str, ...]) -> Report:
+    """One report of several runs' report.json (frames and confusion matrices summed, in memory); OlsdError when
+    one is missing, has another class count, or was run with another setting (method, model, options)."""
+    reports = []
+    for path in paths:
+        if not path.is_file():
+            raise OlsdError(f"{path}: no report.json; give the --out folders of finished `olsd eval` runs")
+        reports.append(Report.read(path, class_names))
+        if reports[-1].confusion.matrix.shape[0] != len(class_names):
+            raise OlsdError(f"{path}: {reports[-1].confusion.matrix.shape[0]} classes, the preset has "
+                            f"{len(class_names)}; give the --preset of its models")
+    first = {k: v for k, v in reports[0].setting.items() if k not in POOL_IGNORES}
+    for path, report in zip(paths[1:], reports[1:], strict=True):
+        other = {k: v for k, v in report.setting.items() if k not in POOL_IGNORES}
+        if other != first:
+            diff = sorted(k for k in first.keys() | other.keys() if first.get(k) != other.get(k))
+            raise OlsdError(f"{path}: run with another setting than {paths[0]} ({', '.join(diff)}); pool runs of "
+                            "one method and model only")
+    merged = reports[0]
+    for report in reports[1:]:
+        merged.absorb(report)
+    return merged
+
+
 def _percentile(values: list[float], q: float) -> float | None:
     return float(np.percentile(values, q)) if values else None
 
