@@ -191,6 +191,10 @@ def test_train_export_and_eval_through_the_cli(data_root, tmp_path, capsys):
     meta = yaml.safe_load((model_dir / "config.yaml").read_text())
     assert meta["stage"] == "lmscnet" and meta["spec"] == "kitti" and meta["provenance"]["steps"] == 4
     assert meta["model"]["grid"] == [256, 256, 32] and len(meta["model"]["class_weights"]) == 20
+    assert main(["train", "lmscnet", "--config", str(config), "--no-progress", "--seed", "7",
+                 "--out", str(tmp_path / "run7")]) == 0  # the overrides reach the run and its provenance
+    assert yaml.safe_load((tmp_path / "run7" / "model" / "config.yaml").read_text())["provenance"]["seed"] == 7
+    assert meta["provenance"]["seed"] != 7
 
     predictor = LMSCNetPredictor.from_pretrained(model_dir)
     points = sk.read_scan(data_root / "sequences" / "01" / "velodyne" / "000000.bin")

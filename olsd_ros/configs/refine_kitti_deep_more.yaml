@@ -1,6 +1,9 @@
 # The shipped four-level refinement head (refine_kitti_deep_warm.yaml, 4000 steps; its curve still rising)
 # continued on the same streets at half its learning rate, a fresh warmup + cosine schedule:
 #   olsd train refine --config olsd_ros/configs/refine_kitti_deep_more.yaml --init-from models/kitti/refine
+# and again from that run's weights (shipped in models/kitti/refine), on other crops:
+#   olsd train refine --config olsd_ros/configs/refine_kitti_deep_more.yaml --init-from models/kitti/refine \
+#     --seed 19 --out runs/refine_kitti_deep_more_b
 #   olsd refine eval --head runs/refine_kitti_deep_more/model --cache runs/refine_cache_kitti_evidence \
 #     --sequences 28 29 44 45 --thresholds 0.4 0.45 0.5
 stage: refine
