@@ -1,6 +1,9 @@
 # The shipped LMSCNet-style baseline (lmscnet_kitti_deep.yaml) continued on the same pairs beside our head's
 # continuation (refine_kitti_deep_more.yaml), for its wall clock plus the 709 s it was short after the last one:
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_deep_more.yaml --init-from models/kitti/lmscnet
+# and again from that run's weights (shipped in models/kitti/lmscnet) beside the head's second run:
+#   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_deep_more.yaml --init-from models/kitti/lmscnet \
+#     --seed 20 --out runs/lmscnet_kitti_deep_more_b
 # Data: data/synth_kitti_mix of lmscnet_kitti_mix.yaml (train: residential 00-27 and 30-43; val 28-29, 44-45).
 stage: lmscnet
 spec: kitti
