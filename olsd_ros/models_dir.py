@@ -102,9 +102,10 @@ def stage_dir(path: str | Path, stage: str) -> Path:
     naming it in stages.yaml (e.g. models/kitti -> models/kitti/vae); `path` itself when neither holds a config
     (the loader names it)."""
     path = Path(path)
-    if not (path / "config.yaml").is_file() and (stage_path(path, stage) / "config.yaml").is_file():
-        return stage_path(path, stage)
-    return path
+    if (path / "config.yaml").is_file():
+        return path
+    inner = stage_path(path, stage)
+    return inner if (inner / "config.yaml").is_file() else path
 
 
 def default_steps(model_dir: str | Path) -> tuple[int, int]:

@@ -77,7 +77,7 @@ def model_sizes(cfg: BenchConfig, scenes: tuple[str, ...]) -> dict[str, dict[str
     for name in scenes:
         root = Path(cfg.scene(name).models)
         for stage in ("vae", "structure", "latent", "segment", "refine", "lmscnet"):
-            path = (root / stage if stage == "lmscnet" else stage_path(root, stage)) / "model.safetensors"
+            path = stage_path(root, stage) / "model.safetensors"
             if path.is_file():
                 with safe_open(str(path), "pt") as f:
                     params = sum(math.prod(f.get_slice(k).get_shape()) for k in f.keys())

@@ -48,10 +48,8 @@ class Report:
     def resume(cls, path: Path, setting: dict[str, Any], class_names: tuple[str, ...]) -> Report:
         """The report at `path`, which must have been written with the same setting (but `frames`)."""
         report = cls.read(path, class_names)
-        old = {k: v for k, v in report.setting.items() if k not in RESUME_IGNORES}
-        new = {k: v for k, v in setting.items() if k not in RESUME_IGNORES}
-        if old != new:
-            diff = sorted(k for k in old.keys() | new.keys() if old.get(k) != new.get(k))
+        diff = setting_diff(report.setting, setting, RESUME_IGNORES)
+        if diff:
             raise OlsdError(f"{path}: --resume with a different setting ({', '.join(diff)}); "
                             "use the same options or another --out")
         report.setting = setting
@@ -111,6 +109,11 @@ class Report:
         return out
 
 
+def setting_diff(a: dict[str, Any], b: dict[str, Any], ignores: tuple[str, ...]) -> list[str]:
+    """The setting keys, but `ignores`, whose values differ between two runs' settings (sorted)."""
+    return sorted(k for k in a.keys() | b.keys() if k not in ignores and a.get(k) != b.get(k))
+
+
 POOL_IGNORES = ("input", "frames", "ground_truth")
 """Setting keys that may differ between the runs `pooled` adds up (one run per sequence of a held-out set)."""
 
@@ -126,11 +129,9 @@ def pooled(paths: list[Path], class_names: tuple[str, ...]) -> Report:
         if reports[-1].confusion.matrix.shape[0] != len(class_names):
             raise OlsdError(f"{path}: {reports[-1].confusion.matrix.shape[0]} classes, the preset has "
                             f"{len(class_names)}; give the --preset of its models")
-    first = {k: v for k, v in reports[0].setting.items() if k not in POOL_IGNORES}
     for path, report in zip(paths[1:], reports[1:], strict=True):
-        other = {k: v for k, v in report.setting.items() if k not in POOL_IGNORES}
-        if other != first:
-            diff = sorted(k for k in first.keys() | other.keys() if first.get(k) != other.get(k))
+        diff = setting_diff(reports[0].setting, report.setting, POOL_IGNORES)
+        if diff:
             raise OlsdError(f"{path}: run with another setting than {paths[0]} ({', '.join(diff)}); pool runs of "
                             "one method and model only")
     merged = reports[0]
