@@ -108,19 +108,45 @@ def stage_dir(path: str | Path, stage: str) -> Path:
     return inner if (inner / "config.yaml").is_file() else path
 
 
-def default_steps(model_dir: str | Path) -> tuple[int, int]:
-    """(structure, latent) DDIM steps the model dir ships as its measured default (`defaults.yaml`:
-    structure_steps, latent_steps), else FALLBACK_STEPS each; OlsdError on a malformed file."""
+def _defaults(model_dir: str | Path) -> tuple[Path, dict | None]:
+    """The model dir's `defaults.yaml` and its mapping (None when there is no such file)."""
     import yaml
 
     path = Path(model_dir) / DEFAULTS_FILE
     if not path.is_file():
-        return FALLBACK_STEPS, FALLBACK_STEPS
+        return path, None
     try:
         values = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise OlsdError(f"{path}: not YAML ({exc})") from None
+    if not isinstance(values, dict):
+        raise OlsdError(f"{path}: must be a mapping (structure_steps, latent_steps, carving_margin)")
+    return path, values
+
+
+def default_steps(model_dir: str | Path) -> tuple[int, int]:
+    """(structure, latent) DDIM steps the model dir ships as its measured default (`defaults.yaml`:
+    structure_steps, latent_steps), else FALLBACK_STEPS each; OlsdError on a malformed file."""
+    path, values = _defaults(model_dir)
+    if values is None:
+        return FALLBACK_STEPS, FALLBACK_STEPS
+    try:
         steps = int(values["structure_steps"]), int(values["latent_steps"])
-    except (yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError) as exc:
         raise OlsdError(f"{path}: needs integer structure_steps and latent_steps ({exc})") from None
     if min(steps) < 1:
         raise OlsdError(f"{path}: steps must be >= 1, got {steps}")
     return steps
+
+
+def carving_margin(model_dir: str | Path) -> str:
+    """How the model dir's pipeline carves a scan (grid.carving.MARGINS): `carving_margin` of its defaults.yaml,
+    else "voxel". Its scan-conditioned stages were trained on that carving (models/ring32: "grazing", for a
+    sensor mounted low over uneven ground); OlsdError naming the file on an unknown rule."""
+    from olsd_ros.grid.carving import MARGINS
+
+    path, values = _defaults(model_dir)
+    margin = "voxel" if values is None else values.get("carving_margin", "voxel")
+    if margin not in MARGINS:
+        raise OlsdError(f"{path}: carving_margin {margin!r} is not one of {', '.join(MARGINS)}")
+    return margin

@@ -37,6 +37,7 @@ from olsd_ros.models_dir import (
     CONDITIONING_MODES,
     FALLBACK_STEPS,
     STAGES,
+    carving_margin,
     check_model_dir,
     default_steps,
     stage_path,
@@ -101,9 +102,10 @@ class CompletionPipeline:
     def __init__(self, spec: SceneSpec, vae: GraphVAE, structure: StructureModel, latent: LatentModel,
                  device: torch.device, segmenter: Segmenter | None = None,
                  default_steps: tuple[int, int] = (FALLBACK_STEPS, FALLBACK_STEPS),
-                 refiner: Refiner | None = None) -> None:
+                 refiner: Refiner | None = None, carving_margin: str = "voxel") -> None:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
         self.segmenter, self.default_steps, self.refiner = segmenter, default_steps, refiner
+        self.carving_margin = carving_margin  # grid.carving.MARGINS: how rays carve, as the stages were trained
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -131,7 +133,8 @@ class CompletionPipeline:
         refiner = None
         if (dirs[REFINE_STAGE] / "config.yaml").is_file():
             refiner = Refiner.from_pretrained(model_dir, dev, spec.name)
-        return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir), refiner)
+        return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir), refiner,
+                   carving_margin(model_dir))
 
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
@@ -301,7 +304,8 @@ class CompletionPipeline:
             tristate, featured = opts.mask_mode == "tristate", learned or latent_cond
             carved = fine = None
             if tristate or featured:  # one range image: the applied carving and the features' (FEATURE_REACH)
-                fine, fine_features = carving.fine_tri_states(pts, self.spec, max_range, (1, FEATURE_REACH), hits)
+                fine, fine_features = carving.fine_tri_states(pts, self.spec, max_range, (1, FEATURE_REACH), hits,
+                                                              self.carving_margin)
                 carved = carving.coarse_tri_state(fine_features, self.spec)
             if tristate:
                 state = carved

@@ -225,3 +225,22 @@ def test_structure_truth_confines_predictions_to_the_truth_cells(seq, models, tm
         assert grid.any() and not grid[outside].any()
         if method == "olsd":
             assert "structure" not in summary["stages_ms"]  # stage 1 replaced by the given structure
+
+
+def test_olsd_carving_scores_each_margin_against_truth(seq, capsys):
+    """`olsd carving`: per margin, the truth's occupied and free voxels carved; the grazing margin carves a subset
+    of the voxel margin's voxels, so neither share can be larger; counts by hand on a tiny grid."""
+    from olsd_ros.cli.main import main
+    from olsd_ros.eval.carving_check import CarvingCounts
+
+    assert main(["carving", str(seq)]) == 0
+    rows = [line.split("|")[1:-1] for line in capsys.readouterr().out.splitlines() if line.startswith("| all")]
+    shares = {r[1].strip(): (float(r[2].strip(" %")), float(r[3].strip(" %"))) for r in rows}
+    assert set(shares) == {"voxel", "grazing"}
+    assert shares["grazing"][0] <= shares["voxel"][0] and 0 < shares["grazing"][1] <= shares["voxel"][1]
+    counts = CarvingCounts()
+    target = np.array([0, 0, 3, 3, 255], np.uint8).reshape(5, 1, 1)
+    carved = np.array([1, 0, 1, 1, 1], bool).reshape(5, 1, 1)
+    counts.add(carved, target, np.array([0, 0, 0, 1, 0], bool).reshape(5, 1, 1))
+    assert (counts.occupied, counts.occupied_carved, counts.free, counts.free_carved) == (2, 1, 2, 1)
+    assert counts.false_free == 0.5 and counts.free_proved == 0.5

@@ -134,6 +134,35 @@ def test_a_model_dir_takes_stages_named_in_stages_yaml(models, pipeline, scan, t
     assert "refine" in a.timings_ms and np.array_equal(a.grid, b.grid)
 
 
+def test_a_model_dirs_carving_margin_reaches_every_carving(models, scan, tmp_path):
+    """defaults.yaml's carving_margin is the pipeline's carving (applied and in the features), the refine head
+    trained on the other margin is refused by name, and an unknown rule names the file."""
+    import shutil
+
+    from olsd_ros.models_dir import carving_margin
+    from olsd_ros.refine.pretrained import upstream_checksums
+
+    local = tmp_path / "models"
+    shutil.copytree(models, local)
+    assert carving_margin(local) == "voxel" and "carving_margin" not in upstream_checksums(local)
+    (local / "defaults.yaml").write_text("carving_margin: grazing\nstructure_steps: 2\nlatent_steps: 2\n")
+    assert upstream_checksums(local)["carving_margin"] == "grazing"
+    with pytest.raises(OlsdError, match="carving_margin"):  # the head saw completions of the voxel carving
+        CompletionPipeline.from_pretrained(local, "cpu")
+    shutil.rmtree(local / "refine")
+    pipe = CompletionPipeline.from_pretrained(local, "cpu")
+    points, _ = scan
+    result = pipe.complete(points, None, SamplingOptions(seed=1), segment=False)
+    hits = vz.occupancy(points, KITTI)
+    grazing = carving.fine_tri_state(points, KITTI, margin="grazing") == carving.FREE
+    voxel = carving.fine_tri_state(points, KITTI) == carving.FREE
+    assert grazing.sum() < voxel.sum() and not result.grid[grazing & ~hits].any()
+    assert result.grid[voxel & ~grazing & ~hits].any()  # what only the voxel margin carves is free to complete
+    (local / "defaults.yaml").write_text("carving_margin: wide\nstructure_steps: 2\nlatent_steps: 2\n")
+    with pytest.raises(OlsdError, match="defaults.yaml: carving_margin 'wide'"):
+        CompletionPipeline.from_pretrained(local, "cpu")
+
+
 @pytest.mark.parametrize("fault", ["missing folder", "also own", "not a mapping"])
 def test_a_bad_stages_yaml_is_named(models, tmp_path, fault):
     import os

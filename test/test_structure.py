@@ -128,6 +128,10 @@ def test_scan_features_of_a_real_scan(kitti_seq):
     assert seen.any() and np.all(cmin[seen] <= cmax[seen]) and np.all(cmax[~seen] == -1.0)
     assert np.all(seen[hit > 0])  # a column with a hit cell has a lowest hit
     assert np.allclose(height[0, 0], (np.arange(16) + 0.5) / 16)
+    grazing = scan_features(points, KITTI, margin="grazing")
+    fine = carving.fine_tri_state(points, KITTI, reach=FEATURE_REACH, margin="grazing")
+    assert np.array_equal(grazing[1] > 0, carving.coarse_tri_state(fine, KITTI) == carving.FREE)
+    assert 0 < grazing[1].sum() < free.sum() and np.array_equal(grazing[3:], f[3:])  # only the carving differs
 
 
 def test_conditional_unet_drop_and_guidance():
@@ -156,6 +160,8 @@ def test_config_errors(dataset_root):
         StructureTask(load_config(TINY, {"model": {"chanels": [4, 8]}}))
     with pytest.raises(ConfigError, match="divisible"):
         StructureTask(load_config(TINY, {"model": {"channels": [4, 8, 8, 8, 8, 8]}}))
+    with pytest.raises(ConfigError, match="carving_margin 'wide'"):
+        StructureTask(load_config(TINY, {"data": {"root": str(dataset_root), "carving_margin": "wide"}}))
 
 
 def test_train_export_reload_generate_and_complete(dataset_root, tmp_path):

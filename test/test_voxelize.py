@@ -113,6 +113,30 @@ def test_projective_carving_agrees_with_ray_traversal(kitti_seq):
     assert (carved[:, 0] < 50).all() and (np.abs(carved[:, 1:] - [128, 10]) <= 1).all()  # in front, on the ray
 
 
+def test_grazing_margin_keeps_the_ground_a_low_ray_skims():
+    """Flat ground 1.7 m below the sensor, scanned by rings at small depression: the voxel margin carves voxels
+    the ground plane passes through (in front of far returns), the grazing margin none, and it carves a subset of
+    the voxel margin's free space, the same above the horizon."""
+    spec = KITTI
+    az = np.radians(np.arange(-40.0, 40.0, 0.2))
+    depression = np.radians(np.arange(2.0, 8.0, 0.4))
+    d, a = np.meshgrid(depression, az, indexing="ij")
+    reach = 1.7 / np.tan(d)
+    ground = np.stack([reach * np.cos(a), reach * np.sin(a), np.full_like(a, -1.7)], -1).reshape(-1, 3)
+    wall = np.stack([np.full(400, 30.0), np.linspace(-5, 5, 400), np.linspace(0.5, 3.5, 400)], 1)
+    pts = np.concatenate([ground, wall]).astype(np.float32)
+    voxel = carving.fine_tri_state(pts, spec) == carving.FREE
+    grazing = carving.fine_tri_state(pts, spec, margin="grazing") == carving.FREE
+    z = spec.lower[2] + (np.arange(spec.grid[2]) + 0.5) * spec.voxel_size
+    holds_ground = np.abs(z + 1.7) < spec.voxel_size / 2  # the z layer the plane passes through
+    assert voxel[:, :, holds_ground].sum() > 100 and grazing[:, :, holds_ground].sum() == 0
+    assert not (grazing & ~voxel).any() and grazing.sum() > 1000
+    above = z > 0.1
+    np.testing.assert_array_equal(grazing[:, :, above], voxel[:, :, above])
+    with pytest.raises(ValueError, match="carving margin 'wide'"):
+        carving.fine_tri_state(pts, spec, margin="wide")
+
+
 def test_coarse_carving_of_a_scan_matches_the_fine_carving(kitti_seq):
     """The online coarse carving: the same OCCUPIED cells, >= 99% of all cells as carving at the fine level."""
     scan = sk.read_scan(kitti_seq / "velodyne" / "000000.bin")

@@ -15,20 +15,23 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e.add_argument("--sequences", nargs="+", required=True, help="held-out sequences")
     e.add_argument("--steps", type=int, nargs="+", default=[1, 3, 10], help="DDIM step counts")
     e.add_argument("--guidance", type=float, nargs="+", default=[1.0, 2.0], help="guidance scales (learned)")
+    e.add_argument("--carving-margin", choices=("voxel", "grazing"),
+                   help="ray-carving rule of the scan features (default: the model dir's defaults.yaml, else voxel)")
     e.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
     e.set_defaults(func=run_eval)
 
 
 def run_eval(args: argparse.Namespace) -> int:
     from olsd_ros.config import resolve_device
-    from olsd_ros.models_dir import stage_dir
+    from olsd_ros.models_dir import carving_margin, stage_dir
     from olsd_ros.spec import get_spec
     from olsd_ros.structure.evaluate import coarse_iou, held_out_frames
     from olsd_ros.structure.model import StructureModel
 
     device = resolve_device(args.device)
     model = StructureModel.from_pretrained(stage_dir(args.model, "structure"), device)
-    frames = held_out_frames(args.data, args.sequences, get_spec(str(model.spec)))
+    margin = args.carving_margin or carving_margin(args.model)
+    frames = held_out_frames(args.data, args.sequences, get_spec(str(model.spec)), margin)
     runs = [("scan alone (hit cells)", None, "", 0, 1.0)]
     if args.blend_model:
         other = StructureModel.from_pretrained(stage_dir(args.blend_model, "structure"), device)

@@ -4,7 +4,8 @@ Each finite point casts a ray from the sensor (0, 0, 0) to its hit; voxels the r
 through before the hit voxel are free, hit voxels are occupied, the rest unknown. Rays are
 sampled at `step` (default half a voxel) only where they cross the volume, in chunks.
 `projective_free_space` is the fast fine-level variant used online: a voxel is free when its centre lies in
-front of the nearest return of its angular bin of a range image (the projective test of TSDF mappers).
+front of the nearest return of its angular bin of a range image (the projective test of TSDF mappers), by more
+than a margin (`MARGINS`).
 """
 
 from __future__ import annotations
@@ -103,20 +104,39 @@ def coarse_tri_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: flo
 
 
 AZIMUTH_RES_DEG, ELEVATION_RES_DEG = 0.4, 0.4
+MARGINS = ("voxel", "grazing")
+"""How far in front of the nearest return a voxel centre must lie to be carved. `voxel`: half a voxel diagonal.
+`grazing`: half a voxel diagonal over the sine of the voxel's depression below the sensor's horizon (at most
+1 / MIN_GRAZING_SINE times it), so that a ray that meets flat ground at a grazing angle does not carve the
+voxels holding that ground in front of its return (a voxel centre d metres in front of the return lies
+d sin(depression) above the ground there). For a sensor mounted low over uneven ground: on the held-out 32-ring
+yards `voxel` carves 15.8% of the truth's occupied voxels (29.0% of yard 00), `grazing` 1.1%, keeping 23.0% of
+the truth's free voxels carved against 29.2% (`olsd carving`); on kitti streets 0.8% / 0.3%."""
+MIN_GRAZING_SINE = 0.02
 
 
-def _voxel_polar(spec: SceneSpec, az_res: float, el_res: float) -> tuple[np.ndarray, np.ndarray, int]:
-    """Flat range-image bin (int64 [X*Y*Z]) and range (float32, m) of every voxel centre, and the bin count."""
-    return _voxel_polar_of(spec.name, az_res, el_res)
+def _voxel_polar(spec: SceneSpec, az_res: float, el_res: float,
+                 margin: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Flat range-image bin (int64 [X*Y*Z]), range (float32, m) and carving margin (float32, m: a scalar, or one
+    per voxel) of every voxel centre, and the bin count."""
+    if margin not in MARGINS:
+        raise ValueError(f"carving margin {margin!r}: choose one of {', '.join(MARGINS)}")
+    return _voxel_polar_of(spec.name, az_res, el_res, margin)
 
 
 @lru_cache(maxsize=4)
-def _voxel_polar_of(name: str, az_res: float, el_res: float) -> tuple[np.ndarray, np.ndarray, int]:
+def _voxel_polar_of(name: str, az_res: float, el_res: float,
+                    margin: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     spec = get_spec(name)
     axes = [spec.lower[i] + (np.arange(spec.grid[i]) + 0.5) * spec.voxel_size for i in range(3)]
-    x, y, z = np.meshgrid(*axes, indexing="ij")
-    bins, n = _polar_bins(np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1), az_res, el_res)
-    return bins, np.sqrt(x * x + y * y + z * z).ravel().astype(np.float32), n
+    x, y, z = (a.ravel() for a in np.meshgrid(*axes, indexing="ij"))
+    bins, n = _polar_bins(np.stack([x, y, z], axis=1), az_res, el_res)
+    ranges = np.sqrt(x * x + y * y + z * z)
+    half_diagonal = np.float32(spec.voxel_size * np.sqrt(3.0) / 2.0)
+    if margin == "grazing":
+        sine = np.clip(-z / np.maximum(ranges, 1e-6), MIN_GRAZING_SINE, 1.0)
+        half_diagonal = np.where(z < 0, half_diagonal / sine, half_diagonal).astype(np.float32)
+    return bins, ranges.astype(np.float32), half_diagonal, n
 
 
 def _polar_bins(xyz: np.ndarray, az_res: float, el_res: float) -> tuple[np.ndarray, int]:
@@ -139,22 +159,23 @@ def _range_image(points: np.ndarray, max_range: float, az_res: float, el_res: fl
     return nearest.reshape(-1, int(np.ceil(360.0 / az_res)))
 
 
-def _carved(image: np.ndarray, spec: SceneSpec, reach: int, az_res: float, el_res: float) -> np.ndarray:
+def _carved(image: np.ndarray, spec: SceneSpec, reach: int, az_res: float, el_res: float,
+            margin: str = "voxel") -> np.ndarray:
     """bool [X, Y, Z] free voxels of a range image (see `projective_free_space`)."""
-    bins, ranges, _ = _voxel_polar(spec, float(az_res), float(el_res))
+    bins, ranges, margins, _ = _voxel_polar(spec, float(az_res), float(el_res), margin)
     limit = _neighbour_min(image, reach).ravel()
     limit[~np.isfinite(image.ravel())] = -np.inf  # no return in the bin itself: nothing carved
-    margin = np.float32(spec.voxel_size * np.sqrt(3.0) / 2.0)
-    return (ranges < limit[bins] - margin).reshape(spec.grid)
+    return (ranges < limit[bins] - margins).reshape(spec.grid)
 
 
 def projective_free_space(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
                           az_res: float = AZIMUTH_RES_DEG, el_res: float = ELEVATION_RES_DEG,
-                          reach: int = 1) -> np.ndarray:
-    """bool [X, Y, Z]: voxels whose centre lies more than half a voxel diagonal in front of the nearest return
-    of its (az_res x el_res degree) range-image bin and of the bins within `reach` of it; bins without a return
-    carve nothing. Hit voxels may be free here (thin structures seen past): callers give hits precedence."""
-    return _carved(_range_image(points, max_range, az_res, el_res), spec, reach, az_res, el_res)
+                          reach: int = 1, margin: str = "voxel") -> np.ndarray:
+    """bool [X, Y, Z]: voxels whose centre lies more than `margin` (MARGINS; default half a voxel diagonal) in
+    front of the nearest return of its (az_res x el_res degree) range-image bin and of the bins within `reach`
+    of it; bins without a return carve nothing. Hit voxels may be free here (thin structures seen past): callers
+    give hits precedence."""
+    return _carved(_range_image(points, max_range, az_res, el_res), spec, reach, az_res, el_res, margin)
 
 
 def _neighbour_min(image: np.ndarray, reach: int) -> np.ndarray:
@@ -174,21 +195,22 @@ def _neighbour_min(image: np.ndarray, reach: int) -> np.ndarray:
 
 
 def fine_tri_states(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, reaches: tuple[int, ...] = (1,),
-                    occupied: np.ndarray | None = None) -> list[np.ndarray]:
+                    occupied: np.ndarray | None = None, margin: str = "voxel") -> list[np.ndarray]:
     """`fine_tri_state` for each neighbour reach of `reaches`, from one range image and one voxelization;
-    occupied: the scan's hit voxels bool [X, Y, Z] if already voxelized."""
+    occupied: the scan's hit voxels bool [X, Y, Z] if already voxelized; margin: of MARGINS."""
     occ = occupancy(points, spec) if occupied is None else occupied
     image = _range_image(points, max_range, AZIMUTH_RES_DEG, ELEVATION_RES_DEG)
     states = []
     for reach in reaches:
-        state = _carved(image, spec, reach, AZIMUTH_RES_DEG, ELEVATION_RES_DEG).astype(np.uint8)  # FREE = 1
+        state = _carved(image, spec, reach, AZIMUTH_RES_DEG, ELEVATION_RES_DEG, margin).astype(np.uint8)  # FREE = 1
         state[occ] = OCCUPIED
         states.append(state)
     return states
 
 
-def fine_tri_state(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, reach: int = 1) -> np.ndarray:
+def fine_tri_state(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0, reach: int = 1,
+                   margin: str = "voxel") -> np.ndarray:
     """uint8 [X, Y, Z] {UNKNOWN, FREE, OCCUPIED}: hits, then projective free space (online, ~20x faster than
     `tri_state`; with reach 1, 0.2% of the carved voxels are occupied in synthetic ground truth, 2.8% with
     reach 0, 5.9% for `tri_state`'s ray traversal, which carves the ground between rings at grazing angles)."""
-    return fine_tri_states(points, spec, max_range, (reach,))[0]
+    return fine_tri_states(points, spec, max_range, (reach,), margin=margin)[0]

@@ -9,7 +9,7 @@ import torch
 
 from olsd_ros.checkpoint import CheckpointError, describes_weights, load_model, read_config
 from olsd_ros.config import resolve_device
-from olsd_ros.models_dir import stage_path
+from olsd_ros.models_dir import carving_margin, stage_path
 from olsd_ros.refine.config import RefineConfig
 from olsd_ros.refine.model import RefineHead, observed
 
@@ -18,9 +18,12 @@ UPSTREAM_STAGES = ("vae", "structure", "latent", "segment")
 
 
 def upstream_checksums(model_dir: str | Path) -> dict[str, str]:
-    """stage -> weights sha256 of the pipeline stages of `model_dir` a completion depends on."""
+    """stage -> weights sha256 of the pipeline stages of `model_dir` a completion depends on, and
+    `carving_margin` -> its rule where the pipeline does not carve with the default "voxel" rule."""
     dirs = {s: stage_path(model_dir, s) for s in UPSTREAM_STAGES}
-    return {s: str(read_config(d)["weights"]["sha256"]) for s, d in dirs.items() if (d / "config.yaml").is_file()}
+    out = {s: str(read_config(d)["weights"]["sha256"]) for s, d in dirs.items() if (d / "config.yaml").is_file()}
+    margin = carving_margin(model_dir)
+    return out if margin == "voxel" else {**out, "carving_margin": margin}
 
 
 def load_head(stage_dir: str | Path, spec: str | None = None) -> tuple[RefineHead, dict[str, str]]:
@@ -50,8 +53,8 @@ class Refiner:
         present = upstream_checksums(model_dir)
         changed = sorted(s for s in set(upstream) | set(present) if upstream.get(s) != present.get(s))
         if changed:
-            raise CheckpointError(f"{stage_dir}: trained on the completions of other {', '.join(changed)} weights "
-                                  f"than {model_dir} holds; retrain it (`olsd train refine --config ...` with "
+            raise CheckpointError(f"{stage_dir}: trained on the completions of other {', '.join(changed)} "
+                                  f"than {model_dir} has; retrain it (`olsd train refine --config ...` with "
                                   f"data.model {model_dir}) or remove {stage_dir}")
         return cls(head, upstream, resolve_device(device) if isinstance(device, str) else device)
 

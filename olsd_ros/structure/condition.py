@@ -34,20 +34,23 @@ def _column_extremes(occ: np.ndarray, spec: SceneSpec) -> tuple[np.ndarray, np.n
     return low, high
 
 
-def coarse_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0) -> np.ndarray:
-    """uint8 [cx, cy, cz] coarse tri-state of the scan features (and of stage 1's blending)."""
-    return carving.coarse_tri_state(carving.fine_tri_states(points, spec, max_range, (FEATURE_REACH,))[0], spec)
+def coarse_state_of_scan(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
+                         margin: str = "voxel") -> np.ndarray:
+    """uint8 [cx, cy, cz] coarse tri-state of the scan features (and of stage 1's blending); margin: the
+    carving rule (grid.carving.MARGINS)."""
+    fine = carving.fine_tri_states(points, spec, max_range, (FEATURE_REACH,), margin=margin)[0]
+    return carving.coarse_tri_state(fine, spec)
 
 
 def scan_features(points: np.ndarray, spec: SceneSpec, max_range: float = 80.0,
-                  coarse_state: np.ndarray | None = None) -> np.ndarray:
+                  coarse_state: np.ndarray | None = None, margin: str = "voxel") -> np.ndarray:
     """float32 [len(FEATURES), cx, cy, cz] of points [N, >=3] (sensor frame, m; finite, within max_range).
 
-    coarse_state: uint8 [cx, cy, cz] tri-state if already carved (saves the carving).
+    coarse_state: uint8 [cx, cy, cz] tri-state if already carved (saves the carving); else carved with `margin`.
     """
     idx, _ = vz.voxel_indices(points, spec)
     if coarse_state is None:
-        coarse_state = coarse_state_of_scan(points, spec, max_range)
+        coarse_state = coarse_state_of_scan(points, spec, max_range, margin)
     state = coarse_state
     (cx, cy, cz), (fx, fy, fz) = spec.coarse, spec.coarse_factor
     cells = idx // np.asarray(spec.coarse_factor)

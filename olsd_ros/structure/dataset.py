@@ -34,13 +34,14 @@ class ScanStructureDataset(Dataset):
     """Items (features float32 [K, cx, cy, cz], split bool [cx, cy, cz]) of the ground-truth frames."""
 
     def __init__(self, root: str | Path, sequences: list[str], spec: SceneSpec, augment: bool = True,
-                 seed: int = 0, max_range: float = 80.0) -> None:
+                 seed: int = 0, max_range: float = 80.0, margin: str = "voxel") -> None:
         self.frames = list_voxel_frames(root, sequences)
         missing = [str(scan_path(f)) for f in self.frames if not scan_path(f).is_file()]
         if missing:
             raise DataFormatError(f"{len(missing)} ground-truth frame(s) without a scan, e.g. {missing[0]}; the "
                                   "conditional structure model trains on scans (velodyne/*.bin) with voxels/*.label")
         self.spec, self.augment, self.seed, self.max_range = spec, augment, seed, max_range
+        self.margin = margin  # the carving rule of the features (grid.carving.MARGINS)
         self._cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def __len__(self) -> int:
@@ -53,7 +54,7 @@ class ScanStructureDataset(Dataset):
             points = points[np.linalg.norm(points, axis=1) <= self.max_range]
             labels = self.spec.taxonomy.to_learning(sk.read_voxel_labels(frame.label_path, self.spec.grid),
                                                     str(frame.label_path))
-            self._cache[i] = (scan_features(points, self.spec, self.max_range),
+            self._cache[i] = (scan_features(points, self.spec, self.max_range, margin=self.margin),
                               split_signal(torch.from_numpy(labels), self.spec).numpy())
         return self._cache[i]
 

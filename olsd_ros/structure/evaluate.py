@@ -26,13 +26,15 @@ from olsd_ros.structure.model import StructureModel
 Frame = tuple[torch.Tensor, np.ndarray, np.ndarray]
 
 
-def held_out_frames(root: str | Path, sequences: Sequence[str], spec: SceneSpec) -> list[Frame]:
-    """(truth split bool [cx, cy, cz], coarse tri-state, scan features) of every ground-truth frame."""
+def held_out_frames(root: str | Path, sequences: Sequence[str], spec: SceneSpec,
+                    margin: str = "voxel") -> list[Frame]:
+    """(truth split bool [cx, cy, cz], coarse tri-state, scan features) of every ground-truth frame, carved with
+    `margin` (grid.carving.MARGINS)."""
     out = []
     for f in list_voxel_frames(root, list(sequences)):
         points = sk.read_scan(scan_path(f))[:, :3]
         labels = spec.taxonomy.to_learning(sk.read_voxel_labels(f.label_path, spec.grid), str(f.label_path))
-        state = coarse_state_of_scan(points, spec)
+        state = coarse_state_of_scan(points, spec, margin=margin)
         out.append((split_signal(torch.from_numpy(labels), spec), state, scan_features(points, spec, 80.0, state)))
     return out
 

@@ -4,12 +4,14 @@ Data: ground-truth semantic grids -> split grid (coarse cell occupied iff any vo
 empty 0 / ignore 255) in {-1, +1}; a conditional model (`model.condition`) trains on (scan features, split grid)
 pairs of the ground-truth frames, the condition zeroed for a `cond_dropout` share of the samples. Loss: MSE to
 the `prediction_type` target at a uniform random timestep. Config `model`: StructureConfig keys, plus
-`eval: {timesteps, samples, steps}`; `data`: root, train_sequences, val_sequences, optional val_root, augment.
+`eval: {timesteps, samples, steps}`; `data`: root, train_sequences, val_sequences, optional val_root, augment,
+carving_margin (the ray-carving rule of the scan features, grid.carving.MARGINS; default "voxel").
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from functools import partial
 from typing import Any
 
 import torch
@@ -20,6 +22,7 @@ from torch.utils.data import Dataset
 from olsd_ros.config import ConfigError, checked
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
 from olsd_ros.diffusion import randn
+from olsd_ros.grid.carving import MARGINS
 from olsd_ros.spec import get_spec
 from olsd_ros.structure.config import StructureConfig
 from olsd_ros.structure.dataset import ScanStructureDataset, split_signal
@@ -27,7 +30,7 @@ from olsd_ros.structure.model import as_model_fn
 from olsd_ros.train.config import TrainConfig, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 4, "steps": 10}
-DATA_KEYS = ("root", "val_root", "train_sequences", "val_sequences", "augment")
+DATA_KEYS = ("root", "val_root", "train_sequences", "val_sequences", "augment", "carving_margin")
 Batch = tuple[torch.Tensor, "torch.Tensor | None"]
 
 
@@ -45,6 +48,9 @@ class StructureTask:
         self.data = checked(dict(cfg.data), DATA_KEYS, "structure data")
         if "root" not in self.data:
             raise ConfigError("structure data: missing 'root' (a folder holding sequences/NN/voxels/*.label)")
+        self.margin = str(self.data.get("carving_margin", "voxel"))  # of the scan features; see models_dir
+        if self.margin not in MARGINS:
+            raise ConfigError(f"structure data: carving_margin {self.margin!r} is not one of {', '.join(MARGINS)}")
         self.schedule, self.sampler = self.config.build_schedule(), self.config.build_sampler()
 
     def build_model(self) -> nn.Module:
@@ -52,7 +58,7 @@ class StructureTask:
 
     def datasets(self) -> tuple[Dataset, Dataset]:
         root, seed = self.data["root"], self.cfg.seed
-        kind = ScanStructureDataset if self.config.conditional else SemanticGridDataset
+        kind = partial(ScanStructureDataset, margin=self.margin) if self.config.conditional else SemanticGridDataset
         train = kind(root, sequence_names(self.data.get("train_sequences"), "train_sequences"), self.spec,
                      augment=bool(self.data.get("augment", True)), seed=seed)
         val = kind(self.data.get("val_root", root), sequence_names(self.data.get("val_sequences"), "val_sequences"),
