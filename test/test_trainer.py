@@ -102,11 +102,15 @@ def test_init_from_starts_from_trained_weights_and_records_them(tmp_path):
                     progress=False).fit()
     cfg = load_config(write_config(tmp_path / "b.yaml", tmp_path / "b", steps=20))
     trainer = Trainer(cfg, ToyTask(), progress=False)
-    start_mse = trainer.task.evaluate(trainer.model, iter([next(trainer._loader(trainer.val_set, 0, 7))]),
-                                      trainer.device)["mse"]
+
+    def val_mse() -> float:
+        with torch.no_grad():  # as Trainer.evaluate calls it
+            return trainer.task.evaluate(trainer.model, iter([next(trainer._loader(trainer.val_set, 0, 7))]),
+                                         trainer.device)["mse"]
+
+    start_mse = val_mse()
     trainer.load_init(first)
-    warm_mse = trainer.task.evaluate(trainer.model, iter([next(trainer._loader(trainer.val_set, 0, 7))]),
-                                     trainer.device)["mse"]
+    warm_mse = val_mse()
     assert warm_mse < 0.5 * start_mse  # the trained weights, not a fresh init
     model_dir = trainer.fit(init_from=None)
     meta, _ = load_model(model_dir, "toy")

@@ -48,8 +48,8 @@ model:
   - 0.10302
 provenance:
   steps: 4000
-  seed: 19
-  wall_time_s: 2263.6
+  seed: 21
+  wall_time_s: 1634.7
   world_size: 1
   device: cpu
   data:
@@ -126,14 +126,14 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 10
-  git_revision: 326dbaa89fc0cda89079b1e00a6571bc6ce103d2
+  git_revision: b7678a5054f3028478977c84df306952b1db49bc-dirty
   torch: 2.13.0+cpu
-  date: '2026-12-18T17:36:59Z'
+  date: '2026-12-18T19:55:18Z'
   init_from:
     dir: models/kitti/refine
-    sha256: ef95592fb939438cf301815b4bcab98295f0527af537983e80ed1d8d52e5b394
+    sha256: cb1c92c786a8528d5b29794ada5b893d19d6b6d831aa4113ba5a6ac7171b242e
     steps: 4000
-    wall_time_s: 1635.6
+    wall_time_s: 2263.6
     data:
       model: models/kitti
       root: data/synth_kitti_mix
@@ -194,9 +194,9 @@ provenance:
       - 128
     init_from:
       dir: models/kitti/refine
-      sha256: 5c54374c12ffc55ece0c22dba3a5d4d374fbfee4da0cef50733643ebb52ef52f
+      sha256: ef95592fb939438cf301815b4bcab98295f0527af537983e80ed1d8d52e5b394
       steps: 4000
-      wall_time_s: 2141.1
+      wall_time_s: 1635.6
       data:
         model: models/kitti
         root: data/synth_kitti_mix
@@ -257,9 +257,9 @@ provenance:
         - 128
       init_from:
         dir: models/kitti/refine
-        sha256: 420edd8b28bdc404c059eb0e666a4c33aceb4b5064a18779c296c0fbce80b6d2
-        steps: 3000
-        wall_time_s: 1788.1
+        sha256: 5c54374c12ffc55ece0c22dba3a5d4d374fbfee4da0cef50733643ebb52ef52f
+        steps: 4000
+        wall_time_s: 2141.1
         data:
           model: models/kitti
           root: data/synth_kitti_mix
@@ -320,9 +320,9 @@ provenance:
           - 128
         init_from:
           dir: models/kitti/refine
-          sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
-          steps: 6000
-          wall_time_s: 2836.9
+          sha256: 420edd8b28bdc404c059eb0e666a4c33aceb4b5064a18779c296c0fbce80b6d2
+          steps: 3000
+          wall_time_s: 1788.1
           data:
             model: models/kitti
             root: data/synth_kitti_mix
@@ -374,8 +374,8 @@ provenance:
             - '29'
             - '44'
             - '45'
-            cache: runs/refine_cache_kitti_mix
-            val_cache: runs/refine_cache_kitti_mix
+            cache: runs/refine_cache_kitti_evidence
+            val_cache: runs/refine_cache_kitti_evidence
             augment: true
             keep_weight: 0.05
             crop:
@@ -383,13 +383,41 @@ provenance:
             - 128
           init_from:
             dir: models/kitti/refine
-            sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
-            steps: 2000
-            wall_time_s: 900.2
+            sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
+            steps: 6000
+            wall_time_s: 2836.9
             data:
               model: models/kitti
-              root: data/synth_kitti_hdl64e_more
+              root: data/synth_kitti_mix
               train_sequences:
+              - '00'
+              - '01'
+              - '02'
+              - '03'
+              - '04'
+              - '05'
+              - '06'
+              - '07'
+              - 08
+              - 09
+              - '10'
+              - '11'
+              - '12'
+              - '13'
+              - '14'
+              - '15'
+              - '16'
+              - '17'
+              - '18'
+              - '19'
+              - '20'
+              - '21'
+              - '22'
+              - '23'
+              - '24'
+              - '25'
+              - '26'
+              - '27'
               - '30'
               - '31'
               - '32'
@@ -405,23 +433,25 @@ provenance:
               - '42'
               - '43'
               val_sequences:
+              - '28'
+              - '29'
               - '44'
               - '45'
-              cache: runs/refine_cache_kitti_hdl64e_more
-              val_cache: runs/refine_cache_kitti_hdl64e_more
+              cache: runs/refine_cache_kitti_mix
+              val_cache: runs/refine_cache_kitti_mix
               augment: true
               keep_weight: 0.05
               crop:
               - 128
               - 128
             init_from:
-              dir: runs/refine_kitti_keep_shipped
-              sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
-              steps: 3000
-              wall_time_s: 1459.5
+              dir: models/kitti/refine
+              sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
+              steps: 2000
+              wall_time_s: 900.2
               data:
                 model: models/kitti
-                root: data/synth_kitti_more
+                root: data/synth_kitti_hdl64e_more
                 train_sequences:
                 - '30'
                 - '31'
@@ -437,35 +467,21 @@ provenance:
                 - '41'
                 - '42'
                 - '43'
+                val_sequences:
                 - '44'
                 - '45'
-                - '46'
-                - '47'
-                - '48'
-                - '49'
-                - '50'
-                - '51'
-                - '52'
-                - '53'
-                - '54'
-                - '55'
-                - '56'
-                - '57'
-                val_sequences:
-                - '58'
-                - '59'
-                cache: runs/refine_cache_kitti_more
-                val_cache: runs/refine_cache_kitti_more
+                cache: runs/refine_cache_kitti_hdl64e_more
+                val_cache: runs/refine_cache_kitti_hdl64e_more
                 augment: true
                 keep_weight: 0.05
                 crop:
                 - 128
                 - 128
               init_from:
-                dir: models/kitti/refine
-                sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
-                steps: 6000
-                wall_time_s: 2534.7
+                dir: runs/refine_kitti_keep_shipped
+                sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
+                steps: 3000
+                wall_time_s: 1459.5
                 data:
                   model: models/kitti
                   root: data/synth_kitti_more
@@ -504,11 +520,58 @@ provenance:
                   cache: runs/refine_cache_kitti_more
                   val_cache: runs/refine_cache_kitti_more
                   augment: true
+                  keep_weight: 0.05
                   crop:
                   - 128
                   - 128
-                init_from: null
+                init_from:
+                  dir: models/kitti/refine
+                  sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+                  steps: 6000
+                  wall_time_s: 2534.7
+                  data:
+                    model: models/kitti
+                    root: data/synth_kitti_more
+                    train_sequences:
+                    - '30'
+                    - '31'
+                    - '32'
+                    - '33'
+                    - '34'
+                    - '35'
+                    - '36'
+                    - '37'
+                    - '38'
+                    - '39'
+                    - '40'
+                    - '41'
+                    - '42'
+                    - '43'
+                    - '44'
+                    - '45'
+                    - '46'
+                    - '47'
+                    - '48'
+                    - '49'
+                    - '50'
+                    - '51'
+                    - '52'
+                    - '53'
+                    - '54'
+                    - '55'
+                    - '56'
+                    - '57'
+                    val_sequences:
+                    - '58'
+                    - '59'
+                    cache: runs/refine_cache_kitti_more
+                    val_cache: runs/refine_cache_kitti_more
+                    augment: true
+                    crop:
+                    - 128
+                    - 128
+                  init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: cb1c92c786a8528d5b29794ada5b893d19d6b6d831aa4113ba5a6ac7171b242e
+  sha256: 10b86b8a3a9cf1a35aba0fa21c3eba451b229783952b6721a082b930e45326d3
