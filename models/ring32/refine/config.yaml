@@ -21,39 +21,39 @@ model:
   mirror: false
   upstream:
     vae: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
-    structure: 96b18068d640e3645a7beb7d86262b166fad8e37026f8391bc5a081db1a28d8d
+    structure: bb5877b53519bf256dfae9ed8c97861b7501bdbc9620954f9b18d0557f852d36
     latent: a91d98d76bea6ce75338eb61a501e6bd8d54ba2ce4c0b489625e8803c9d294ad
     segment: 1c13b34ae601c30905d78491be9f378c9b2d176c38641f0fe6d535a5408a6648
     carving_margin: grazing
   class_weights:
-  - 0.06988
+  - 0.06981
   - 0.11557
-  - 0.1219
+  - 0.12189
   - 1.0
   - 1.0
   - 1.0
   - 0.15948
   - 1.0
   - 1.0
-  - 0.08379
+  - 0.0837
   - 0.13081
   - 0.08572
   - 0.10581
-  - 0.08037
+  - 0.08036
   - 0.11042
-  - 0.09727
+  - 0.09724
   - 0.13965
-  - 0.07297
-  - 0.12924
+  - 0.07293
+  - 0.12926
   - 1.0
 provenance:
   steps: 3000
-  seed: 23
-  wall_time_s: 894.5
+  seed: 26
+  wall_time_s: 876.3
   world_size: 1
   device: cpu
   data:
-    model: runs/ring32_grazing
+    model: runs/ring32_grazing_s1
     root: data/synth_kitti_yard_head
     train_sequences:
     - '00'
@@ -73,8 +73,8 @@ provenance:
     val_sequences:
     - '14'
     - '15'
-    cache: runs/refine_cache_yard_ring32_grazing
-    val_cache: runs/refine_cache_yard_ring32_grazing
+    cache: runs/refine_cache_yard_ring32_grazing_s1
+    val_cache: runs/refine_cache_yard_ring32_grazing_s1
     augment: true
     keep_weight: 0.05
     crop:
@@ -96,16 +96,16 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 10
-  git_revision: 8e4cd8c3e147d62e8811bc5daae86456fead83cf
+  git_revision: 27c9ad5d93419aad234ae7b6dd857831d202381b-dirty
   torch: 2.13.0+cpu
-  date: '2026-12-18T20:14:35Z'
+  date: '2026-12-18T21:36:07Z'
   init_from:
     dir: models/ring32/refine
-    sha256: 7895fe83a9542c61f4bd77a020b47c331f7970f991f34e05e9c7345ccc966e15
+    sha256: c09ceae3449ccbace6907d2b64c63289913f091b95925e72887fec04e45da953
     steps: 3000
-    wall_time_s: 1363.1
+    wall_time_s: 894.5
     data:
-      model: runs/ring32
+      model: runs/ring32_grazing
       root: data/synth_kitti_yard_head
       train_sequences:
       - '00'
@@ -125,21 +125,21 @@ provenance:
       val_sequences:
       - '14'
       - '15'
-      cache: runs/refine_cache_yard_ring32
-      val_cache: runs/refine_cache_yard_ring32
+      cache: runs/refine_cache_yard_ring32_grazing
+      val_cache: runs/refine_cache_yard_ring32_grazing
       augment: true
       keep_weight: 0.05
       crop:
       - 128
       - 128
     init_from:
-      dir: models/kitti/refine
-      sha256: 420edd8b28bdc404c059eb0e666a4c33aceb4b5064a18779c296c0fbce80b6d2
+      dir: models/ring32/refine
+      sha256: 7895fe83a9542c61f4bd77a020b47c331f7970f991f34e05e9c7345ccc966e15
       steps: 3000
-      wall_time_s: 1788.1
+      wall_time_s: 1363.1
       data:
-        model: models/kitti
-        root: data/synth_kitti_mix
+        model: runs/ring32
+        root: data/synth_kitti_yard_head
         train_sequences:
         - '00'
         - '01'
@@ -155,41 +155,11 @@ provenance:
         - '11'
         - '12'
         - '13'
+        val_sequences:
         - '14'
         - '15'
-        - '16'
-        - '17'
-        - '18'
-        - '19'
-        - '20'
-        - '21'
-        - '22'
-        - '23'
-        - '24'
-        - '25'
-        - '26'
-        - '27'
-        - '30'
-        - '31'
-        - '32'
-        - '33'
-        - '34'
-        - '35'
-        - '36'
-        - '37'
-        - '38'
-        - '39'
-        - '40'
-        - '41'
-        - '42'
-        - '43'
-        val_sequences:
-        - '28'
-        - '29'
-        - '44'
-        - '45'
-        cache: runs/refine_cache_kitti_evidence
-        val_cache: runs/refine_cache_kitti_evidence
+        cache: runs/refine_cache_yard_ring32
+        val_cache: runs/refine_cache_yard_ring32
         augment: true
         keep_weight: 0.05
         crop:
@@ -197,9 +167,9 @@ provenance:
         - 128
       init_from:
         dir: models/kitti/refine
-        sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
-        steps: 6000
-        wall_time_s: 2836.9
+        sha256: 420edd8b28bdc404c059eb0e666a4c33aceb4b5064a18779c296c0fbce80b6d2
+        steps: 3000
+        wall_time_s: 1788.1
         data:
           model: models/kitti
           root: data/synth_kitti_mix
@@ -251,8 +221,8 @@ provenance:
           - '29'
           - '44'
           - '45'
-          cache: runs/refine_cache_kitti_mix
-          val_cache: runs/refine_cache_kitti_mix
+          cache: runs/refine_cache_kitti_evidence
+          val_cache: runs/refine_cache_kitti_evidence
           augment: true
           keep_weight: 0.05
           crop:
@@ -260,13 +230,41 @@ provenance:
           - 128
         init_from:
           dir: models/kitti/refine
-          sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
-          steps: 2000
-          wall_time_s: 900.2
+          sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
+          steps: 6000
+          wall_time_s: 2836.9
           data:
             model: models/kitti
-            root: data/synth_kitti_hdl64e_more
+            root: data/synth_kitti_mix
             train_sequences:
+            - '00'
+            - '01'
+            - '02'
+            - '03'
+            - '04'
+            - '05'
+            - '06'
+            - '07'
+            - 08
+            - 09
+            - '10'
+            - '11'
+            - '12'
+            - '13'
+            - '14'
+            - '15'
+            - '16'
+            - '17'
+            - '18'
+            - '19'
+            - '20'
+            - '21'
+            - '22'
+            - '23'
+            - '24'
+            - '25'
+            - '26'
+            - '27'
             - '30'
             - '31'
             - '32'
@@ -282,23 +280,25 @@ provenance:
             - '42'
             - '43'
             val_sequences:
+            - '28'
+            - '29'
             - '44'
             - '45'
-            cache: runs/refine_cache_kitti_hdl64e_more
-            val_cache: runs/refine_cache_kitti_hdl64e_more
+            cache: runs/refine_cache_kitti_mix
+            val_cache: runs/refine_cache_kitti_mix
             augment: true
             keep_weight: 0.05
             crop:
             - 128
             - 128
           init_from:
-            dir: runs/refine_kitti_keep_shipped
-            sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
-            steps: 3000
-            wall_time_s: 1459.5
+            dir: models/kitti/refine
+            sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
+            steps: 2000
+            wall_time_s: 900.2
             data:
               model: models/kitti
-              root: data/synth_kitti_more
+              root: data/synth_kitti_hdl64e_more
               train_sequences:
               - '30'
               - '31'
@@ -314,35 +314,21 @@ provenance:
               - '41'
               - '42'
               - '43'
+              val_sequences:
               - '44'
               - '45'
-              - '46'
-              - '47'
-              - '48'
-              - '49'
-              - '50'
-              - '51'
-              - '52'
-              - '53'
-              - '54'
-              - '55'
-              - '56'
-              - '57'
-              val_sequences:
-              - '58'
-              - '59'
-              cache: runs/refine_cache_kitti_more
-              val_cache: runs/refine_cache_kitti_more
+              cache: runs/refine_cache_kitti_hdl64e_more
+              val_cache: runs/refine_cache_kitti_hdl64e_more
               augment: true
               keep_weight: 0.05
               crop:
               - 128
               - 128
             init_from:
-              dir: models/kitti/refine
-              sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
-              steps: 6000
-              wall_time_s: 2534.7
+              dir: runs/refine_kitti_keep_shipped
+              sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
+              steps: 3000
+              wall_time_s: 1459.5
               data:
                 model: models/kitti
                 root: data/synth_kitti_more
@@ -381,11 +367,58 @@ provenance:
                 cache: runs/refine_cache_kitti_more
                 val_cache: runs/refine_cache_kitti_more
                 augment: true
+                keep_weight: 0.05
                 crop:
                 - 128
                 - 128
-              init_from: null
+              init_from:
+                dir: models/kitti/refine
+                sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+                steps: 6000
+                wall_time_s: 2534.7
+                data:
+                  model: models/kitti
+                  root: data/synth_kitti_more
+                  train_sequences:
+                  - '30'
+                  - '31'
+                  - '32'
+                  - '33'
+                  - '34'
+                  - '35'
+                  - '36'
+                  - '37'
+                  - '38'
+                  - '39'
+                  - '40'
+                  - '41'
+                  - '42'
+                  - '43'
+                  - '44'
+                  - '45'
+                  - '46'
+                  - '47'
+                  - '48'
+                  - '49'
+                  - '50'
+                  - '51'
+                  - '52'
+                  - '53'
+                  - '54'
+                  - '55'
+                  - '56'
+                  - '57'
+                  val_sequences:
+                  - '58'
+                  - '59'
+                  cache: runs/refine_cache_kitti_more
+                  val_cache: runs/refine_cache_kitti_more
+                  augment: true
+                  crop:
+                  - 128
+                  - 128
+                init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: c09ceae3449ccbace6907d2b64c63289913f091b95925e72887fec04e45da953
+  sha256: 0c3db71c67212ec6fba017ee2076e96694a4aefcf52c00fb2b44d1c32a14fab4

@@ -32,8 +32,8 @@ model:
   cond_dropout: 0.15
 provenance:
   steps: 1500
-  seed: 9
-  wall_time_s: 2138.3
+  seed: 24
+  wall_time_s: 1890.2
   world_size: 1
   device: cpu
   data:
@@ -71,6 +71,7 @@ provenance:
     - '28'
     - '29'
     augment: true
+    carving_margin: grazing
   train:
     steps: 1500
     batch_size: 4
@@ -87,22 +88,23 @@ provenance:
     ckpt_every: 100
     log_every: 25
     eval_batches: 3
-  git_revision: 7fc403e532263890e931f8cbb33f842236736913
+  git_revision: 27c9ad5d93419aad234ae7b6dd857831d202381b
   torch: 2.13.0+cpu
-  date: '2026-12-18T12:56:36Z'
+  date: '2026-12-18T21:19:10Z'
   init_from:
-    dir: models/kitti/structure
-    sha256: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
+    dir: models/ring32/structure
+    sha256: 96b18068d640e3645a7beb7d86262b166fad8e37026f8391bc5a081db1a28d8d
     steps: 1500
-    wall_time_s: 2497.9
+    wall_time_s: 2138.3
     data:
-      root: data/synth_kitti_train
+      root: data/synth_kitti_yard_train
       train_sequences:
       - '00'
       - '01'
       - '02'
       - '03'
       - '04'
+      - '05'
       - '06'
       - '07'
       - 08
@@ -125,16 +127,15 @@ provenance:
       - '25'
       - '26'
       - '27'
+      val_sequences:
       - '28'
       - '29'
-      val_sequences:
-      - '05'
       augment: true
     init_from:
       dir: models/kitti/structure
-      sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457
-      steps: 1000
-      wall_time_s: 1139.7
+      sha256: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
+      steps: 1500
+      wall_time_s: 2497.9
       data:
         root: data/synth_kitti_train
         train_sequences:
@@ -143,14 +144,38 @@ provenance:
         - '02'
         - '03'
         - '04'
+        - '06'
+        - '07'
+        - 08
+        - 09
+        - '10'
+        - '11'
+        - '12'
+        - '13'
+        - '14'
+        - '15'
+        - '16'
+        - '17'
+        - '18'
+        - '19'
+        - '20'
+        - '21'
+        - '22'
+        - '23'
+        - '24'
+        - '25'
+        - '26'
+        - '27'
+        - '28'
+        - '29'
         val_sequences:
         - '05'
         augment: true
       init_from:
-        dir: runs/structure_kitti_cond/model
-        sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
-        steps: 3500
-        wall_time_s: 2938.1
+        dir: models/kitti/structure
+        sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457
+        steps: 1000
+        wall_time_s: 1139.7
         data:
           root: data/synth_kitti_train
           train_sequences:
@@ -162,8 +187,24 @@ provenance:
           val_sequences:
           - '05'
           augment: true
-        init_from: null
+        init_from:
+          dir: runs/structure_kitti_cond/model
+          sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
+          steps: 3500
+          wall_time_s: 2938.1
+          data:
+            root: data/synth_kitti_train
+            train_sequences:
+            - '00'
+            - '01'
+            - '02'
+            - '03'
+            - '04'
+            val_sequences:
+            - '05'
+            augment: true
+          init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 96b18068d640e3645a7beb7d86262b166fad8e37026f8391bc5a081db1a28d8d
+  sha256: bb5877b53519bf256dfae9ed8c97861b7501bdbc9620954f9b18d0557f852d36
