@@ -6,6 +6,8 @@ import argparse
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    from olsd_ros.grid.carving import MARGINS
+
     p = subparsers.add_parser("structure", help="structure-stage tools")
     sub = p.add_subparsers(dest="structure_command", required=True)
     e = sub.add_parser("eval", help="coarse-cell IoU of stage 1 on held-out scans, per conditioning and steps")
@@ -15,7 +17,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     e.add_argument("--sequences", nargs="+", required=True, help="held-out sequences")
     e.add_argument("--steps", type=int, nargs="+", default=[1, 3, 10], help="DDIM step counts")
     e.add_argument("--guidance", type=float, nargs="+", default=[1.0, 2.0], help="guidance scales (learned)")
-    e.add_argument("--carving-margin", choices=("voxel", "grazing"),
+    e.add_argument("--carving-margin", choices=MARGINS,
                    help="ray-carving rule of the scan features (default: the model dir's defaults.yaml, else voxel)")
     e.add_argument("--device", default="auto", help="auto, cpu or cuda[:N]")
     e.set_defaults(func=run_eval)
