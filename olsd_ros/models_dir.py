@@ -16,6 +16,10 @@ is 1 + 1: both conditional stages predict x0 and their one-step estimate is the 
 1 + 1 IoU / mIoU 58.0 / 13.9 in 0.89 s, 3 + 3 58.7 / 14.9 in 1.36 s; the bench's steps sweep has what each
 further step buys); the indoor models' is 3 + 3 (their stage 2 predicts noise: 52.8 at 1 + 1, 58.2 at 3 + 3)."""
 FALLBACK_STEPS = 1
+GENERATION_FALLBACK_STEPS = 10
+"""DDIM steps per stage of unconditional generation (`olsd generate`, the bench) where defaults.yaml names none
+(generation_structure_steps, generation_latent_steps). A scene drawn from noise needs several steps: the one-step
+x0 estimate of pure noise is the prior's mean, not a scene (kitti: class-share TV 0.61 at 1 + 1, 0.19 at 10 + 10)."""
 DEFAULTS_FILE = "defaults.yaml"
 SHARED_STAGES_FILE = "stages.yaml"
 """A model dir may take some stages from another one: `stages.yaml` beside its own stages maps a stage name to
@@ -120,23 +124,34 @@ def _defaults(model_dir: str | Path) -> tuple[Path, dict | None]:
     except yaml.YAMLError as exc:
         raise OlsdError(f"{path}: not YAML ({exc})") from None
     if not isinstance(values, dict):
-        raise OlsdError(f"{path}: must be a mapping (structure_steps, latent_steps, carving_margin)")
+        raise OlsdError(f"{path}: must be a mapping (structure_steps, latent_steps, generation_structure_steps, "
+                       "generation_latent_steps, carving_margin)")
     return path, values
 
 
-def default_steps(model_dir: str | Path) -> tuple[int, int]:
-    """(structure, latent) DDIM steps the model dir ships as its measured default (`defaults.yaml`:
-    structure_steps, latent_steps), else FALLBACK_STEPS each; OlsdError on a malformed file."""
+def _steps(model_dir: str | Path, keys: tuple[str, str], fallback: int) -> tuple[int, int]:
     path, values = _defaults(model_dir)
-    if values is None:
-        return FALLBACK_STEPS, FALLBACK_STEPS
+    if values is None or not any(k in values for k in keys):
+        return fallback, fallback
     try:
-        steps = int(values["structure_steps"]), int(values["latent_steps"])
+        steps = int(values[keys[0]]), int(values[keys[1]])
     except (KeyError, TypeError, ValueError) as exc:
-        raise OlsdError(f"{path}: needs integer structure_steps and latent_steps ({exc})") from None
+        raise OlsdError(f"{path}: needs integer {keys[0]} and {keys[1]} ({exc})") from None
     if min(steps) < 1:
-        raise OlsdError(f"{path}: steps must be >= 1, got {steps}")
+        raise OlsdError(f"{path}: {keys[0]} and {keys[1]} must be >= 1, got {steps}")
     return steps
+
+
+def default_steps(model_dir: str | Path) -> tuple[int, int]:
+    """(structure, latent) DDIM steps the model dir ships as its measured completion default (`defaults.yaml`:
+    structure_steps, latent_steps), else FALLBACK_STEPS each; OlsdError on a malformed file."""
+    return _steps(model_dir, ("structure_steps", "latent_steps"), FALLBACK_STEPS)
+
+
+def generation_steps(model_dir: str | Path) -> tuple[int, int]:
+    """(structure, latent) DDIM steps of unconditional generation (`defaults.yaml`: generation_structure_steps,
+    generation_latent_steps), else GENERATION_FALLBACK_STEPS each; OlsdError on a malformed file."""
+    return _steps(model_dir, ("generation_structure_steps", "generation_latent_steps"), GENERATION_FALLBACK_STEPS)
 
 
 def carving_margin(model_dir: str | Path) -> str:

@@ -36,10 +36,12 @@ from olsd_ros.models_dir import (
     AUTO_CONDITIONING,
     CONDITIONING_MODES,
     FALLBACK_STEPS,
+    GENERATION_FALLBACK_STEPS,
     STAGES,
     carving_margin,
     check_model_dir,
     default_steps,
+    generation_steps,
     stage_path,
 )
 from olsd_ros.octree.graphs import OctreeGraphs
@@ -102,10 +104,13 @@ class CompletionPipeline:
     def __init__(self, spec: SceneSpec, vae: GraphVAE, structure: StructureModel, latent: LatentModel,
                  device: torch.device, segmenter: Segmenter | None = None,
                  default_steps: tuple[int, int] = (FALLBACK_STEPS, FALLBACK_STEPS),
-                 refiner: Refiner | None = None, carving_margin: str = "voxel") -> None:
+                 refiner: Refiner | None = None, carving_margin: str = "voxel",
+                 generation_steps: tuple[int, int] = (GENERATION_FALLBACK_STEPS, GENERATION_FALLBACK_STEPS)) -> None:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
         self.segmenter, self.default_steps, self.refiner = segmenter, default_steps, refiner
         self.carving_margin = carving_margin  # grid.carving.MARGINS: how rays carve, as the stages were trained
+        self.generation_steps = generation_steps  # (structure, latent) DDIM steps of `generate` where 0 is given
+        self.structure_threshold = 0.0  # stage 1's split signal threshold of a completion
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -134,7 +139,7 @@ class CompletionPipeline:
         if (dirs[REFINE_STAGE] / "config.yaml").is_file():
             refiner = Refiner.from_pretrained(model_dir, dev, spec.name)
         return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir), refiner,
-                   carving_margin(model_dir))
+                   carving_margin(model_dir), generation_steps(model_dir))
 
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
@@ -207,7 +212,8 @@ class CompletionPipeline:
                 if mode in ("learned", "both") and features is not None:
                     cond = torch.from_numpy(features)[None]
                 split = self.structure.complete(x_ref, mask, opts.structure_steps, opts.repaint, gen,
-                                                batch=opts.num_samples, cond=cond, guidance=opts.guidance)
+                                                batch=opts.num_samples, cond=cond, guidance=opts.guidance,
+                                                threshold=self.structure_threshold)
                 if state is not None:  # a cell holding a hit is occupied, whatever the model says
                     split = split | torch.from_numpy(state == carving.OCCUPIED).to(split.device)
         tri = state if state is not None and opts.mask_mode == "tristate" else None
@@ -249,11 +255,14 @@ class CompletionPipeline:
         return Completion(grids[0].cpu().numpy(), observed, split[0].cpu().numpy(), dict(timer.ms), uncertainty,
                           notes)
 
-    def _resolve_steps(self, opts: SamplingOptions, notes: list[str]) -> SamplingOptions:
-        """opts with 0 steps replaced by the model dir's default (and a note saying so)."""
+    def _resolve_steps(self, opts: SamplingOptions, notes: list[str],
+                       defaults: tuple[int, int] | None = None) -> SamplingOptions:
+        """opts with 0 steps replaced by the model dir's default (`defaults`, else the completion default) and a
+        note saying so."""
         if opts.structure_steps and opts.latent_steps:
             return opts
-        steps = (opts.structure_steps or self.default_steps[0], opts.latent_steps or self.default_steps[1])
+        defaults = defaults or self.default_steps
+        steps = (opts.structure_steps or defaults[0], opts.latent_steps or defaults[1])
         notes.append(f"DDIM steps {steps[0]} + {steps[1]} (the model dir's default)")
         return replace(opts, structure_steps=steps[0], latent_steps=steps[1])
 
@@ -350,12 +359,12 @@ class CompletionPipeline:
         return result
 
     @torch.no_grad()
-    def generate(self, seed: int = 0, structure_steps: int = 10, latent_steps: int = 10,
+    def generate(self, seed: int = 0, structure_steps: int = 0, latent_steps: int = 0,
                  num_samples: int = 1) -> Completion:
-        """An unconditional scene (steps 0: the model dir's default)."""
+        """An unconditional scene (steps 0: the model dir's generation default, `generation_steps`)."""
         t0, timer, notes = time.perf_counter(), _Timer(self.device), []
         opts = self._resolve_steps(SamplingOptions(structure_steps, latent_steps, seed=seed, num_samples=num_samples),
-                                   notes)
+                                   notes, self.generation_steps)
         grids, _, split = self._run(None, None, opts, timer)
         return self._finish(grids, split, np.zeros(self.spec.grid, dtype=np.uint8), timer, notes, t0)
 

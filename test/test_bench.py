@@ -33,7 +33,7 @@ def setup(tmp_path_factory, tiny_models) -> tuple[Path, Path]:
                         "slow": {"structure_steps": 2, "latent_steps": 2}},
            "steps_sweep": [1, 3], "samples_sweep": [2], "sweep_frames": 1,
            "scenes": {"kitti": {"models": str(models), "data": str(tmp / "data"), "sequences": ["00"],
-                                "generation": {"samples": 2}}}}
+                                "generation": {"samples": 2, "steps": [[2, 1], [0, 0]]}}}}
     path = tmp / "bench.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path, tmp
@@ -124,8 +124,11 @@ def test_extras_measured_once_and_tabulated(setup, first_run):
     out, _ = first_run
     cfg = load_bench_config(path)
     bench = benchmark(cfg, str(path), out, ("kitti",), resume=True, progress=False)
-    gen = bench["generation"]["kitti"]["olsd fast"]
+    gen = bench["generation"]["kitti"]["olsd 2 + 1 steps"]
     assert gen["samples"] == 2 and gen["references"] == 2 and gen["mmd"] == gen["mmd"]  # finite, not NaN
+    assert (gen["structure_steps"], gen["latent_steps"]) == (2, 1)
+    default = bench["generation"]["kitti"]["olsd 10 + 10 steps (default)"]  # no defaults.yaml: the fallback
+    assert (default["structure_steps"], default["latent_steps"]) == (10, 10)
     dense = bench["sparse_vs_dense"]["kitti"]
     assert dense["scenes"] == 2 and dense["dense"]["cells"][0] == 32 * 32 * 16
     assert dense["sparse"]["rows"]["5"]["mean"] < 32 * 32 * 16  # the graph holds fewer rows than dense cells
@@ -134,7 +137,7 @@ def test_extras_measured_once_and_tabulated(setup, first_run):
     benchmark(cfg, str(path), out, ("kitti",), resume=True, progress=False)
     assert cached.stat().st_mtime_ns == stamp
     md = (out / "bench.md").read_text()
-    assert "## Generation: kitti" in md and "| olsd fast |" in md and "dense (untrained)" in md
+    assert "## Generation: kitti" in md and "| olsd 2 + 1 steps | 2 + 1 |" in md and "dense (untrained)" in md
 
 
 def test_real_windows_and_truth_check(setup, tmp_path):

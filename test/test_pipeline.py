@@ -251,3 +251,24 @@ def test_zero_steps_take_the_model_dirs_default(models, scan, tmp_path):
         SamplingOptions(-1, 1)
     shipped = [default_steps(KITTI_MODELS), default_steps(KITTI_MODELS.parent / "indoor")]
     assert shipped == [(1, 1), (3, 3)]
+
+
+def test_generation_takes_its_own_default_steps(models, tmp_path):
+    import shutil
+
+    from olsd_ros.models_dir import GENERATION_FALLBACK_STEPS, generation_steps
+
+    assert generation_steps(models) == (GENERATION_FALLBACK_STEPS, GENERATION_FALLBACK_STEPS)  # no defaults.yaml
+    local = tmp_path / "models"
+    shutil.copytree(models, local)
+    (local / "defaults.yaml").write_text("structure_steps: 1\nlatent_steps: 1\n"
+                                         "generation_structure_steps: 3\ngeneration_latent_steps: 2\n")
+    pipe = CompletionPipeline.from_pretrained(local, "cpu")
+    assert (pipe.default_steps, pipe.generation_steps) == ((1, 1), (3, 2))
+    resolved, explicit = pipe.generate(seed=4), pipe.generate(seed=4, structure_steps=3, latent_steps=2)
+    assert np.array_equal(resolved.grid, explicit.grid)
+    assert "DDIM steps 3 + 2 (the model dir's default)" in resolved.notes
+    assert not np.array_equal(resolved.grid, pipe.generate(seed=4, structure_steps=1, latent_steps=1).grid)
+    (local / "defaults.yaml").write_text("generation_structure_steps: 3\n")
+    with pytest.raises(OlsdError, match="needs integer generation_structure_steps and generation_latent_steps"):
+        generation_steps(local)

@@ -3,14 +3,17 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 import torch
 import yaml
+from safetensors.torch import save_file
 from toy_scenes import toy_grid, write_toy_sequences
 
-from olsd_ros.checkpoint import CheckpointError
+from olsd_ros.checkpoint import CheckpointError, read_config, sha256_of
 from olsd_ros.cli.main import main
+from olsd_ros.latent.model import LatentModel
 from olsd_ros.nn import extract_patches
 from olsd_ros.spec import KITTI
 from olsd_ros.vae.model import GraphVAE, VAEConfig
@@ -52,11 +55,12 @@ def test_shapes_and_structure(depth_stop):
     assert out.shape == grid.shape and out.dtype == torch.uint8
 
 
-def write_config(tmp_path: Path, data: Path, steps: int, depth_stop: int = 5) -> Path:
-    cfg = {**TINY_CFG, "out": str(tmp_path / "run"), "data": {**TINY_CFG["data"], "root": str(data)},
-           "model": {**TINY_CFG["model"], "depth_stop": depth_stop},
+def write_config(tmp_path: Path, data: Path, steps: int, depth_stop: int = 5, run: str = "run",
+                 **model) -> Path:
+    cfg = {**TINY_CFG, "out": str(tmp_path / run), "data": {**TINY_CFG["data"], "root": str(data)},
+           "model": {**TINY_CFG["model"], "depth_stop": depth_stop, **model},
            "train": {**TINY_CFG["train"], "steps": steps, "eval_every": steps, "ckpt_every": steps}}
-    path = tmp_path / "vae.yaml"
+    path = tmp_path / f"{run}.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path
 
@@ -78,6 +82,43 @@ def test_train_export_reload_and_eval(tmp_path, capsys):
     assert scores["split_accuracy_d6"] > 0.75 and scores["voxel_accuracy"] > 0.3 and scores["iou"] > 0.4
     with pytest.raises(CheckpointError, match="indoor"):
         load_vae(tmp_path / "run" / "model", "cpu", "indoor")
+
+
+def test_decoder_training_keeps_the_encoder_and_its_latent_models(tmp_path, capsys):
+    data = write_toy_sequences(tmp_path / "data", {"00": 4, "01": 2})
+    assert main(["train", "vae", "--config", str(write_config(tmp_path, data, 10)), "--no-progress"]) == 0
+    source_dir = tmp_path / "run" / "model"
+    config = write_config(tmp_path, data, 10, run="decoder", encoder_from=str(source_dir))
+    assert main(["train", "vae", "--config", str(config), "--init-from", str(source_dir), "--no-progress"]) == 0
+    source, tuned = load_vae(source_dir), load_vae(tmp_path / "decoder" / "model")
+    a, b = source.state_dict(), tuned.state_dict()
+    assert all(torch.equal(a[k], b[k]) for k in source.encoder_state())
+    assert any(not torch.equal(a[k], b[k]) for k in a if k not in source.encoder_state())
+    grid = grid_batch(3)
+    assert torch.equal(source.encode(grid)[0].mean, tuned.encode(grid)[0].mean)
+
+    sha = read_config(source_dir)["weights"]["sha256"]
+    assert read_config(tmp_path / "decoder" / "model")["model"]["encoder_from"]["vae_sha256"] == sha
+    LatentModel.check_vae(SimpleNamespace(vae_sha256=sha), tmp_path / "decoder" / "model")  # accepted
+    with pytest.raises(CheckpointError, match="neither is nor keeps the encoder"):
+        LatentModel.check_vae(SimpleNamespace(vae_sha256="0" * 64), tmp_path / "decoder" / "model")
+
+    # an encoder changed after training is refused on load, even with the file checksum brought up to date
+    stage = tmp_path / "decoder" / "model"
+    state = {k: v.clone() for k, v in b.items()}
+    state["to_moments.weight"] += 0.1
+    save_file(state, str(stage / "model.safetensors"))
+    meta = yaml.safe_load((stage / "config.yaml").read_text())
+    meta["weights"]["sha256"] = sha256_of(stage / "model.safetensors")
+    (stage / "config.yaml").write_text(yaml.safe_dump(meta))
+    with pytest.raises(CheckpointError, match="encoder weights are not those"):
+        load_vae(stage)
+
+    wider = write_config(tmp_path, data, 10, run="wider", encoder_from=str(source_dir), channels=[16, 16])
+    capsys.readouterr()
+    assert main(["train", "vae", "--config", str(wider), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "encoder_from" in err and "same sizes" in err
 
 
 def test_torchrun_ddp_two_processes(tmp_path):

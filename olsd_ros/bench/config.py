@@ -35,12 +35,14 @@ class Setting:
 
 @dataclass(frozen=True)
 class Generation:
-    """Unconditional scenes vs `reference` held-out scenes; `floor` are other real scenes (real vs real)."""
+    """Unconditional scenes vs `reference` held-out scenes; `floor` are other real scenes (real vs real); `steps`:
+    the (structure, latent) DDIM steps to generate with, one row each (0: the model dir's generation default)."""
 
     samples: int = 8
     floor_root: str | None = None
     floor_sequences: tuple[str, ...] = ()
     floor_count: int = 8
+    steps: tuple[tuple[int, int], ...] = ((0, 0),)
 
 
 @dataclass(frozen=True)
@@ -117,12 +119,24 @@ def _resolve(path: str | None, root: Path) -> str | None:
     return None if path is None else str((root / path).resolve())
 
 
+def _steps_pairs(raw: dict, scene: str) -> tuple[tuple[int, int], ...]:
+    pairs = raw.get("steps", [[0, 0]])
+    try:
+        out = tuple((int(a), int(b)) for a, b in pairs)
+    except (TypeError, ValueError):
+        out = ()
+    if not out or min(min(p) for p in out) < 0:
+        raise BenchConfigError(f"scenes.{scene}.generation.steps: a list of [structure, latent] DDIM steps >= 0 "
+                               f"(0: the model dir's generation default), got {pairs!r}")
+    return out
+
+
 def _scene(name: str, raw: Any, root: Path) -> Scene:
     get_spec(name)
     gen_raw = raw.get("generation", {}) if isinstance(raw, dict) else {}
     gen = _take(Generation, gen_raw, f"scenes.{name}.generation",
                 floor_root=_resolve(gen_raw.get("floor_root"), root),
-                floor_sequences=tuple(gen_raw.get("floor_sequences", ())))
+                floor_sequences=tuple(gen_raw.get("floor_sequences", ())), steps=_steps_pairs(gen_raw, name))
     scene = _take(Scene, raw, f"scenes.{name}", name=name, models=_resolve(raw.get("models"), root),
                   data=_resolve(raw.get("data"), root), sequences=tuple(raw.get("sequences", ())), generation=gen)
     if not scene.sequences:

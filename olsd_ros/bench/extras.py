@@ -1,6 +1,7 @@
 """The benchmark's in-process measurements: generation MMD / KID and the sparse-vs-dense denoising step.
 
-Both use the scene's shipped pipeline at the config's default setting, on the config's threads.
+Both use the scene's shipped pipeline on the config's threads: generation at the steps of the scene's
+`generation.steps` (0: the model dir's generation default), the denoising step at one step.
 """
 
 from __future__ import annotations
@@ -34,19 +35,21 @@ def _held_out(data: str, sequences: tuple[str, ...], scene: str) -> np.ndarray:
 
 
 def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
-    """MMD / KID of generated scenes at the default setting vs the held-out scenes (and the real floor)."""
+    """MMD / KID of generated scenes at each of the scene's generation steps vs the held-out scenes (and the real
+    floor)."""
     s = cfg.scene(scene)
     pipe, reference = _pipeline(s.models, scene, cfg.threads), _held_out(s.data, s.sequences, scene)
     g = s.generation
     floor = None if g.floor_root is None else held_out_scenes(g.floor_root, g.floor_sequences, pipe.spec,
                                                               g.floor_count)
-    setting = cfg.settings[cfg.default]
-    ours = generation_scores(pipe, reference, g.samples, setting.structure_steps, setting.latent_steps, cfg.seed,
-                             progress, floor)
-    out: dict[str, Any] = {"feature": FEATURE, f"olsd {cfg.default}": ours,
-                           "dense baseline": "not measured: no trained dense-voxel generator in the project"}
-    if ours.get("floor") is not None:
-        out["real floor"] = ours["floor"]
+    out: dict[str, Any] = {"feature": FEATURE}
+    for structure_steps, latent_steps in g.steps:
+        steps = (structure_steps or pipe.generation_steps[0], latent_steps or pipe.generation_steps[1])
+        name = f"olsd {steps[0]} + {steps[1]} steps" + (" (default)" if steps == pipe.generation_steps else "")
+        out[name] = generation_scores(pipe, reference, g.samples, *steps, cfg.seed, progress, floor)
+        if out[name].get("floor") is not None:
+            out["real floor"] = out[name]["floor"]
+    out["dense baseline"] = "not measured: no trained dense-voxel generator in the project"
     return out
 
 

@@ -106,15 +106,16 @@ def _generation_table(scene: str, gen: dict[str, Any]) -> list[str]:
     lines = ["", f"## Generation: {scene}", "", f"Feature: {gen.get('feature', '-')}.", "",
              "Ground coverage: share of columns occupied in the lowest metre (held-out scenes in brackets); class "
              "TV: total-variation distance of the class shares to the held-out scenes'.", "",
-             "| set | MMD^2 (RBF) | KID (mean +- std) | ground coverage % | class TV | scenes | ms / scene |",
-             "|---|---|---|---|---|---|---|"]
+             "| set | DDIM steps | MMD^2 (RBF) | KID (mean +- std) | ground coverage % | class TV | scenes | "
+             "ms / scene |", "|---|---|---|---|---|---|---|---|"]
     for name, g in gen.items():
         if isinstance(g, dict) and "mmd" in g:
             ground = (f"{_pct(g['ground_coverage'])} ({_pct(g['ground_coverage_reference'])})"
                       if "ground_coverage" in g else "-")
             tv = f"{g['class_share_tv']:.3f}" if "class_share_tv" in g else "-"
-            lines.append(f"| {name} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {g['kid_std']:.4f} | {ground} | {tv} | "
-                         f"{g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")
+            steps = f"{g['structure_steps']} + {g['latent_steps']}" if "structure_steps" in g else "-"
+            lines.append(f"| {name} | {steps} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {g['kid_std']:.4f} | "
+                         f"{ground} | {tv} | {g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")
     lines += [""] + [f"- {name}: {g}" for name, g in gen.items() if isinstance(g, str) and name != "feature"]
     return lines
 

@@ -18,10 +18,10 @@ if TYPE_CHECKING:
     from olsd_ros.pipeline import Completion, CompletionPipeline
 
 
-def _common(p: argparse.ArgumentParser, steps: int = 10) -> None:
+def _common(p: argparse.ArgumentParser, steps: int = 10, shown: str | None = None) -> None:
     p.add_argument("--model", required=True, help="model dir with vae/, structure/, latent/ (e.g. models/kitti)")
     p.add_argument("--out", required=True, help="output voxel .label file (uint16 raw ids)")
-    shown = "the model dir's defaults.yaml" if steps == 0 else str(steps)
+    shown = shown or ("the model dir's defaults.yaml" if steps == 0 else str(steps))
     p.add_argument("--structure-steps", type=int, default=steps, help=f"DDIM steps of stage 1 (default {shown})")
     p.add_argument("--latent-steps", type=int, default=steps, help=f"DDIM steps of stage 2 (default {shown})")
     p.add_argument("--seed", type=int, default=0)
@@ -43,7 +43,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     _common(c, COMPLETION_STEPS)
     c.set_defaults(func=run_complete)
     g = subparsers.add_parser("generate", help="generate a scene unconditionally")
-    _common(g)
+    _common(g, 0, "the model dir's defaults.yaml generation_*_steps, else 10")
     g.set_defaults(func=run_generate)
     e = subparsers.add_parser("extend", help="outpaint a scene beyond its +x border")
     e.add_argument("scene", help="voxel .label file (uint16 raw ids) of the scene to extend")

@@ -18,6 +18,7 @@ from olsd_ros.latent.config import LatentConfig, LatentScale
 from olsd_ros.latent.graphs import LATENT_DEPTH, graphs_to, unet_graphs
 from olsd_ros.latent.unet import LatentUNet
 from olsd_ros.octree.graphs import OctreeGraphs
+from olsd_ros.vae.pretrained import encoder_origin
 
 STAGE = "latent"
 
@@ -61,11 +62,13 @@ class LatentModel:
         return cls(unet, config, scale, vae_sha256, device, meta.get("spec"))
 
     def check_vae(self, vae_dir: str | Path) -> None:
-        """CheckpointError unless the VAE of `vae_dir` is the one this model's latents come from."""
-        sha = read_config(vae_dir).get("weights", {}).get("sha256")
-        if self.vae_sha256 is not None and sha != self.vae_sha256:
-            raise CheckpointError(f"{vae_dir}: VAE {str(sha)[:12]}... is not the VAE this latent model was trained "
-                                  f"on ({self.vae_sha256[:12]}...)")
+        """CheckpointError unless the VAE of `vae_dir` is the one this model's latents come from, or a VAE that kept
+        its encoder (vae/pretrained.py `encoder_origin`)."""
+        config = read_config(vae_dir)
+        if self.vae_sha256 is not None and encoder_origin(config) != self.vae_sha256:
+            sha = config.get("weights", {}).get("sha256")
+            raise CheckpointError(f"{vae_dir}: VAE {str(sha)[:12]}... neither is nor keeps the encoder of the VAE "
+                                  f"this latent model was trained on ({self.vae_sha256[:12]}...)")
 
     def _graphs(self, graphs: OctreeGraphs) -> OctreeGraphs:
         return unet_graphs(graphs_to(graphs, self.device), self.unet.lowest_depth)

@@ -13,6 +13,7 @@ given one (stage 1's coarse grid fixes the octree down to depth 5).
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 
@@ -36,6 +37,8 @@ from olsd_ros.octree.graphs import OctreeGraphs, conv_args
 from olsd_ros.octree.octree import Octree
 
 DEPTH = 6
+ENCODER_PARTS = ("patch_encoder", "empty_patch", "leaf_embed", "conv_in", "enc", "down", "enc_norm", "to_moments")
+"""The modules and parameters of GraphVAE that map a grid to its posterior (the rest decodes latents)."""
 
 
 @dataclass(frozen=True)
@@ -119,6 +122,25 @@ class GraphVAE(nn.Module):
         self.dec = nn.ModuleDict({str(d): _blocks(cfg, d, cfg.resblocks) for d in range(stop, DEPTH + 1)})
         self.split_heads = nn.ModuleDict({str(d): _split_head(cfg.channel(d)) for d in range(stop, DEPTH + 1)})
         self.patch_decoder = PatchDecoder(c6, cfg.num_classes, cfg.patch, cfg.patch_hidden)
+
+    def encoder_state(self) -> dict[str, torch.Tensor]:
+        """The state-dict entries of ENCODER_PARTS: what fixes the latents a grid encodes to."""
+        return {k: v for k, v in self.state_dict().items() if k.split(".")[0] in ENCODER_PARTS}
+
+    def encoder_sha256(self) -> str:
+        """sha256 over the names, dtypes, shapes and bytes of `encoder_state()` (float32 on the CPU)."""
+        digest = hashlib.sha256()
+        for name, value in sorted(self.encoder_state().items()):
+            t = value.detach().to("cpu", torch.float32).contiguous()
+            digest.update(f"{name}:{tuple(t.shape)};".encode())
+            digest.update(t.numpy().tobytes())
+        return digest.hexdigest()
+
+    def freeze_encoder(self) -> None:
+        """Stop gradients into ENCODER_PARTS (train the decoder on fixed latents)."""
+        for name, p in self.named_parameters():
+            if name.split(".")[0] in ENCODER_PARTS:
+                p.requires_grad_(False)
 
     # ---- structure ---------------------------------------------------------------------------
     def patch_octree(self, grid: torch.Tensor) -> Octree:

@@ -12,6 +12,7 @@ import torch.nn.functional as F
 from torch import nn
 from torch.utils.data import Dataset
 
+from olsd_ros.checkpoint import read_config
 from olsd_ros.config import ConfigError
 from olsd_ros.data.ssc_dataset import SemanticGridDataset
 from olsd_ros.nn import extract_patches, patches_at
@@ -20,15 +21,16 @@ from olsd_ros.taxonomy import IGNORE
 from olsd_ros.train.config import TrainConfig
 from olsd_ros.vae.evaluate import evaluate_reconstruction
 from olsd_ros.vae.model import GraphVAE, VAEConfig
+from olsd_ros.vae.pretrained import TRAINING_KEYS, encoder_origin, load_vae
 
 LOSS_DEFAULTS = {"beta": 1e-3, "split_weight": 1.0, "class_weight_power": 0.5, "weight_frames": 16}
 
 
 def vae_config(spec_name: str, model: dict[str, Any]) -> VAEConfig:
-    """VAEConfig from a config's `model` mapping (minus `loss`); patch and classes come from the spec."""
+    """VAEConfig from a config's `model` mapping (minus TRAINING_KEYS); patch and classes come from the spec."""
     spec = get_spec(spec_name)
     known = {f.name for f in fields(VAEConfig)} - {"num_classes", "patch"}
-    sizes = {k: v for k, v in model.items() if k != "loss"}
+    sizes = {k: v for k, v in model.items() if k not in TRAINING_KEYS}
     unknown = sorted(set(sizes) - known)
     if unknown:
         raise ConfigError(f"model: unknown VAE key(s) {unknown}; known: {sorted(known)}")
@@ -53,7 +55,9 @@ def class_weights(dataset: SemanticGridDataset, num_classes: int, patch: tuple[i
 class VAETask:
     """`olsd train vae`: cfg.data = {root, train_sequences, val_sequences, val_root (default: root),
     crop ([cx, cy] voxels: train on random aligned crops; evaluation uses whole scenes)};
-    cfg.model = VAEConfig keys + `loss` (beta, split_weight, class_weight_power, weight_frames)."""
+    cfg.model = VAEConfig keys + `loss` (beta, split_weight, class_weight_power, weight_frames) + optionally
+    `encoder_from` (a VAE stage dir: its encoder is copied and frozen, only the decoder trains, so the latents of
+    every grid stay that VAE's and the latent models trained on them stay valid)."""
 
     def __init__(self, cfg: TrainConfig) -> None:
         self.cfg = cfg
@@ -68,11 +72,27 @@ class VAETask:
                                              augment=True, seed=cfg.seed, crop=tuple(crop) if crop else None)
         self.val_set = SemanticGridDataset(cfg.data.get("val_root", cfg.data["root"]),
                                            list(cfg.data["val_sequences"]), self.spec, augment=False)
+        self.encoder_from, self.encoder_state = self._frozen_encoder(cfg.model.get("encoder_from"))
         self.weights = class_weights(self.train_set, self.vae_cfg.num_classes, self.vae_cfg.patch,
                                      int(self.loss_cfg["weight_frames"]), float(self.loss_cfg["class_weight_power"]))
 
+    def _frozen_encoder(self, stage_dir: str | None) -> tuple[dict[str, str] | None, dict[str, torch.Tensor]]:
+        if stage_dir is None:
+            return None, {}
+        source = load_vae(stage_dir, "cpu", self.cfg.spec)
+        if source.cfg != self.vae_cfg:
+            raise ConfigError(f"model.encoder_from {stage_dir}: its sizes differ from this config's; the decoder "
+                              "trains on that VAE's encoder, so give the model the same sizes")
+        origin = {"dir": str(stage_dir), "vae_sha256": encoder_origin(read_config(stage_dir)),
+                  "encoder_sha256": source.encoder_sha256()}
+        return origin, source.encoder_state()
+
     def build_model(self) -> nn.Module:
-        return GraphVAE(self.vae_cfg)
+        model = GraphVAE(self.vae_cfg)
+        if self.encoder_from is not None:
+            model.load_state_dict(self.encoder_state, strict=False)
+            model.freeze_encoder()
+        return model
 
     def datasets(self) -> tuple[Dataset, Dataset]:
         return self.train_set, self.val_set
@@ -100,5 +120,7 @@ class VAETask:
         cfg = asdict(self.vae_cfg)
         cfg["patch"], cfg["channels"] = list(cfg["patch"]), list(cfg["channels"])
         cfg["loss"] = {**self.loss_cfg, "class_weights": [round(float(w), 5) for w in self.weights]}
+        if self.encoder_from is not None:
+            cfg["encoder_from"] = self.encoder_from
         return cfg
 
