@@ -110,7 +110,6 @@ class CompletionPipeline:
         self.segmenter, self.default_steps, self.refiner = segmenter, default_steps, refiner
         self.carving_margin = carving_margin  # grid.carving.MARGINS: how rays carve, as the stages were trained
         self.generation_steps = generation_steps  # (structure, latent) DDIM steps of `generate` where 0 is given
-        self.structure_threshold = 0.0  # stage 1's split signal threshold of a completion
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -212,8 +211,7 @@ class CompletionPipeline:
                 if mode in ("learned", "both") and features is not None:
                     cond = torch.from_numpy(features)[None]
                 split = self.structure.complete(x_ref, mask, opts.structure_steps, opts.repaint, gen,
-                                                batch=opts.num_samples, cond=cond, guidance=opts.guidance,
-                                                threshold=self.structure_threshold)
+                                                batch=opts.num_samples, cond=cond, guidance=opts.guidance)
                 if state is not None:  # a cell holding a hit is occupied, whatever the model says
                     split = split | torch.from_numpy(state == carving.OCCUPIED).to(split.device)
         tri = state if state is not None and opts.mask_mode == "tristate" else None

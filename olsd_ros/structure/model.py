@@ -75,11 +75,9 @@ class StructureModel:
     def complete(self, x_ref: torch.Tensor | None, mask: torch.Tensor | None, steps: int = 20,
                  repaint: RePaint | None = None, generator: torch.Generator | None = None, batch: int | None = None,
                  eta: float = 0.0, progress: bool = False, cond: torch.Tensor | None = None,
-                 guidance: float = 1.0, threshold: float = 0.0) -> torch.Tensor:
+                 guidance: float = 1.0) -> torch.Tensor:
         """bool [B, X, Y, Z] completing a scan: blended with x_ref [b, 1, X, Y, Z] (+-1) where mask == 1 (if
-        given), and / or conditioned on the scan features cond [b, K, X, Y, Z] (a conditional model only); a
-        cell splits where the sample's signal (+-1) exceeds `threshold` (below 0: more cells, for a model that
-        under-completes).
+        given), and / or conditioned on the scan features cond [b, K, X, Y, Z] (a conditional model only).
 
         Known cells keep their reference value exactly; B = `batch` samples (default b) share the reference.
         """
@@ -98,4 +96,4 @@ class StructureModel:
         else:
             x_ref, mask = x_ref.to(self.device, torch.float32), mask.to(self.device)
             x = sampler.masked(model_fn, x_ref, mask, steps, repaint, shape, generator, progress)
-        return x[:, 0] > threshold
+        return x[:, 0] > 0
