@@ -101,3 +101,38 @@ def test_pipeline_stage2_takes_the_scan_condition(tiny_models):
     seen.clear()
     pipe.complete(points, None, SamplingOptions(conditioning="blend"))
     assert seen and all(c is None for c in seen)
+
+
+def test_condition_cache_is_carved_with_its_margin(tiny_models, tmp_path):
+    from safetensors import safe_open
+    from safetensors.torch import load_file
+
+    from olsd_ros.config import ConfigError
+    from olsd_ros.data import semantickitti as sk
+    from olsd_ros.grid import voxelize as vz
+    from olsd_ros.latent.condition import scan_condition
+    from olsd_ros.latent.dataset import build_condition_cache
+    from olsd_ros.latent.task import LatentTask
+    from olsd_ros.segment.model import Segmenter
+    from olsd_ros.train.config import TrainConfig
+
+    root, out = tiny_models.parent / "data", tmp_path / "cells"
+    build_condition_cache(root, ["01"], out, SPEC, tiny_models / "segment", progress=False)
+    first = sorted(out.rglob("*.safetensors"))[0]
+    stamp = first.stat().st_mtime_ns
+    build_condition_cache(root, ["01"], out, SPEC, tiny_models / "segment", progress=False, margin="voxel")
+    assert first.stat().st_mtime_ns == stamp  # made with the same segmenter and margin: kept
+    build_condition_cache(root, ["01"], out, SPEC, tiny_models / "segment", progress=False, margin="grazing")
+    with safe_open(str(first), "pt") as f:
+        assert f.metadata()["carving_margin"] == "grazing"
+    scan = root / "sequences" / "01" / "velodyne" / f"{first.stem}.bin"
+    points = sk.read_scan(scan)[:, :3]
+    points = points[np.isfinite(points).all(1) & (np.linalg.norm(points, axis=1) <= 80.0)]
+    labels = Segmenter.from_pretrained(tiny_models / "segment", "cpu").label_hits(vz.occupancy(points, SPEC))
+    expected = torch.from_numpy(scan_condition(points, labels, SPEC, 80.0, margin="grazing")).half()
+    assert torch.equal(load_file(str(first))["cells"], expected)
+
+    cfg = TrainConfig(stage="latent", data={"cache": str(tmp_path / "c"), "carving_margin": "wide",
+                                             "train_sequences": ["00"], "val_sequences": ["01"]})
+    with pytest.raises(ConfigError, match="carving_margin 'wide' is not one of voxel, grazing"):
+        LatentTask(cfg)

@@ -72,9 +72,10 @@ def node_condition(graphs: OctreeGraphs, cells: torch.Tensor) -> torch.Tensor:
 
 
 def scan_condition(points: np.ndarray, hit_labels: np.ndarray | None, spec: SceneSpec, max_range: float = 80.0,
-                   features: np.ndarray | None = None) -> np.ndarray:
+                   features: np.ndarray | None = None, margin: str = "voxel") -> np.ndarray:
     """float32 [K, cx, cy, cz] of a scan: points [N, >=3] (sensor frame, m; finite, within max_range) and its hit
-    labels uint8 [X, Y, Z] (None: none); features: its stage-1 scan features if already computed."""
+    labels uint8 [X, Y, Z] (None: none); features: its stage-1 scan features if already computed, else carved
+    with `margin` (grid.carving.MARGINS)."""
     if features is None:
-        features = scan_features(points, spec, max_range)
+        features = scan_features(points, spec, max_range, margin=margin)
     return cell_condition(features, hit_labels, spec)

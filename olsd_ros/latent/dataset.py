@@ -44,31 +44,34 @@ class LatentBatch:
         return LatentBatch(graphs_to(self.graphs, device), self.x0.to(device), cond)
 
 
-def _segmenter_checksum(path: Path) -> str | None:
+def _made_by(path: Path) -> tuple[str | None, str]:
+    """(segmenter sha256, carving margin) a condition file was made with; (None, "") when unreadable."""
     try:
         with safe_open(str(path), "pt") as f:
-            return (f.metadata() or {}).get("segment_sha256")
+            meta = f.metadata() or {}
     except Exception:  # noqa: BLE001 - any unreadable file is rebuilt
-        return None
+        return None, ""
+    return meta.get("segment_sha256"), meta.get("carving_margin", "voxel")
 
 
 def build_condition_cache(root: str | Path, sequences: list[str], out_dir: str | Path, spec: SceneSpec,
                           segment_dir: str | Path, device: torch.device | str = "cpu", max_range: float = 80.0,
-                          progress: bool = True) -> Path:
+                          progress: bool = True, margin: str = "voxel") -> Path:
     """Write `out_dir/<seq>/<frame>.safetensors` {cells float16 [K, cx, cy, cz]} for every ground-truth frame
-    of `sequences` under root, from its scan; frames already written with the same segmenter are skipped."""
+    of `sequences` under root, from its scan carved with `margin` (grid.carving.MARGINS); frames already written
+    with the same segmenter and margin are skipped."""
     out_dir, sha = Path(out_dir), str(read_config(segment_dir)["weights"]["sha256"])
     frames = [f for f in list_voxel_frames(root, sequences)
-              if _segmenter_checksum(frame_path(out_dir, f.sequence, f.frame)) != sha]
+              if _made_by(frame_path(out_dir, f.sequence, f.frame)) != (sha, margin)]
     if frames:
         segmenter = Segmenter.from_pretrained(segment_dir, device, spec.name)
         for f in tqdm(frames, desc="scan conditions", disable=not progress):
             points = sk.read_scan(scan_path(f))[:, :3]
             points = points[np.isfinite(points).all(1) & (np.linalg.norm(points, axis=1) <= max_range)]
             labels = segmenter.label_hits(vz.occupancy(points, spec))
-            cells = torch.from_numpy(scan_condition(points, labels, spec, max_range)).half()
+            cells = torch.from_numpy(scan_condition(points, labels, spec, max_range, margin=margin)).half()
             with atomic_path(frame_path(out_dir, f.sequence, f.frame)) as tmp:
-                save_file({"cells": cells}, str(tmp), metadata={"segment_sha256": sha})
+                save_file({"cells": cells}, str(tmp), metadata={"segment_sha256": sha, "carving_margin": margin})
     return out_dir
 
 

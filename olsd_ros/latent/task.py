@@ -4,7 +4,8 @@ Data: the latent cache (`olsd_ros.latent.cache`); with `data.vae` (+ `root`) the
 first. Batches are B cached frames on one batched depth-5 graph, latents scaled to (z - mean) / std with the
 train cache's stats. Loss: MSE to the `prediction_type` target at a uniform random timestep per scene.
 Config `data`: cache, train_sequences, val_sequences, and optionally val_cache (default: cache), vae, root,
-val_root (default: root). A scan-conditioned model (`model.cond_channels` > 0, set from the spec when `data.segment`
+val_root (default: root), carving_margin (the ray-carving rule of the scan condition, grid.carving.MARGINS;
+default "voxel"). A scan-conditioned model (`model.cond_channels` > 0, set from the spec when `data.segment`
 is given) also needs `segment` (the segmentation front end labeling the scans' hits), `condition` and
 `val_condition` (the scan-condition caches, built from root / val_root if missing); its condition is dropped
 (zeros) for a share `model.cond_dropout` of the scenes. Config `model`: LatentConfig keys (latent_dim comes from
@@ -23,6 +24,7 @@ from torch.utils.data import Dataset
 
 from olsd_ros.config import ConfigError, checked, resolve_device
 from olsd_ros.diffusion import randn
+from olsd_ros.grid.carving import MARGINS
 from olsd_ros.latent.cache import build_latent_cache, read_index, vae_checksum
 from olsd_ros.latent.condition import num_channels
 from olsd_ros.latent.config import LatentConfig, LatentScale
@@ -34,7 +36,7 @@ from olsd_ros.train.config import TrainConfig, sequence_names
 
 EVAL_DEFAULTS: dict[str, Any] = {"timesteps": [50, 250, 500, 750], "samples": 1, "steps": 10}
 DATA_KEYS = ("cache", "val_cache", "vae", "root", "val_root", "train_sequences", "val_sequences", "segment",
-             "condition", "val_condition")
+             "condition", "val_condition", "carving_margin")
 
 
 class LatentTask:
@@ -45,6 +47,9 @@ class LatentTask:
         data = checked(dict(cfg.data), DATA_KEYS, "latent data")
         if "cache" not in data:
             raise ConfigError("latent data: missing 'cache' (the latent cache directory)")
+        if str(data.get("carving_margin", "voxel")) not in MARGINS:
+            raise ConfigError(f"latent data: carving_margin {data['carving_margin']!r} is not one of "
+                              f"{', '.join(MARGINS)}")
         self.train_sequences = sequence_names(data.get("train_sequences"), "train_sequences")
         self.val_sequences = sequence_names(data.get("val_sequences"), "val_sequences")
         self.cache, self.val_cache = str(data["cache"]), str(data.get("val_cache", data["cache"]))
@@ -74,10 +79,12 @@ class LatentTask:
         if model.setdefault("cond_channels", num_channels(spec.num_classes)) != num_channels(spec.num_classes):
             raise ConfigError(f"latent model: cond_channels {model['cond_channels']} differs from the "
                               f"{num_channels(spec.num_classes)} scan-condition channels of {spec.name}")
+        margin = str(data.get("carving_margin", "voxel"))
         device = resolve_device(self.cfg.device)
-        build_condition_cache(data["root"], self.train_sequences, data["condition"], spec, data["segment"], device)
+        build_condition_cache(data["root"], self.train_sequences, data["condition"], spec, data["segment"], device,
+                              margin=margin)
         build_condition_cache(data.get("val_root", data["root"]), self.val_sequences, data["val_condition"], spec,
-                              data["segment"], device)
+                              data["segment"], device, margin=margin)
         return str(data["condition"]), str(data["val_condition"])
 
     def _build_caches(self, data: dict[str, Any]) -> str:
