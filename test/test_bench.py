@@ -15,6 +15,7 @@ from olsd_ros.bench import jobs as J
 from olsd_ros.bench.config import BenchConfigError, load_bench_config
 from olsd_ros.bench.report import merged_row
 from olsd_ros.bench.run import benchmark
+from olsd_ros.cli.main import main
 from olsd_ros.errors import OutputExistsError
 from olsd_ros.synth.writer import SynthOptions, synthesize
 
@@ -138,6 +139,16 @@ def test_extras_measured_once_and_tabulated(setup, first_run):
     assert cached.stat().st_mtime_ns == stamp
     md = (out / "bench.md").read_text()
     assert "## Generation: kitti" in md and "| olsd 2 + 1 steps | 2 + 1 |" in md and "dense (untrained)" in md
+
+
+def test_extras_only_runs_no_evaluation(setup, tmp_path, capsys):
+    path, _ = setup
+    out = tmp_path / "extras"
+    assert main(["bench", "--config", str(path), "--out", str(out), "--extras-only", "--no-progress"]) == 0
+    bench = json.loads((out / "bench.json").read_text())
+    assert bench["rows"] == {} and not (out / "jobs").exists()
+    assert set(bench["generation"]["kitti"]) >= {"olsd 2 + 1 steps", "olsd 10 + 10 steps (default)"}
+    assert "## Generation: kitti" in capsys.readouterr().out
 
 
 def test_real_windows_and_truth_check(setup, tmp_path):

@@ -107,18 +107,21 @@ def write_results(out: Path, bench: dict[str, Any]) -> str:
 
 
 def benchmark(cfg: BenchConfig, config_path: str, out: Path, scenes: tuple[str, ...], resume: bool = False,
-              overwrite: bool = False, extras: bool = True, progress: bool = True) -> dict[str, Any]:
-    """Run the benchmark of `scenes`; returns bench.json's content."""
+              overwrite: bool = False, extras: bool = True, progress: bool = True,
+              evaluations: bool = True) -> dict[str, Any]:
+    """Run the benchmark of `scenes` (`evaluations` False: the extras alone); returns bench.json's content."""
     notes = check_paths(cfg, scenes)
     prepare_out(out, resume, overwrite)
-    with_lmscnet = {n: (Path(cfg.scene(n).lmscnet) / "config.yaml").is_file() for n in scenes}
-    jobs = J.plan(cfg, scenes, with_lmscnet)
-    run_jobs(out, jobs, cfg.threads, progress)
     bench: dict[str, Any] = {"created": datetime.datetime.now().isoformat(timespec="seconds"), "machine": machine(),
                              "config": config_path, "scenes": list(scenes), "notes": notes,
-                             "model_sizes": model_sizes(cfg, scenes), "rows": rows_of(cfg, out, jobs)}
-    rows = [r.format(default=cfg.default) for r in GRID_ROWS]
-    bench["pictures"] = {n: grid_picture(n, out, jobs, rows) for n in scenes}
+                             "model_sizes": model_sizes(cfg, scenes), "rows": {}}
+    if evaluations:
+        with_lmscnet = {n: (Path(cfg.scene(n).lmscnet) / "config.yaml").is_file() for n in scenes}
+        jobs = J.plan(cfg, scenes, with_lmscnet)
+        run_jobs(out, jobs, cfg.threads, progress)
+        bench["rows"] = rows_of(cfg, out, jobs)
+        rows = [r.format(default=cfg.default) for r in GRID_ROWS]
+        bench["pictures"] = {n: grid_picture(n, out, jobs, rows) for n in scenes}
     if extras:
         from olsd_ros.bench.extras import generation, sparse_vs_dense
 

@@ -18,7 +18,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--scenes", nargs="+", help="only these scenes of the config (default: all)")
     p.add_argument("--root", default=".", help="folder the config's relative paths start from")
-    p.add_argument("--no-extras", action="store_true", help="skip generation MMD/KID and sparse-vs-dense")
+    extras = p.add_mutually_exclusive_group()
+    extras.add_argument("--no-extras", action="store_true", help="skip generation MMD/KID and sparse-vs-dense")
+    extras.add_argument("--extras-only", action="store_true",
+                        help="only generation MMD/KID and sparse-vs-dense, no evaluation job")
     p.add_argument("--resume", action="store_true", help="continue the interrupted benchmark in OUT")
     p.add_argument("--overwrite", action="store_true", help="discard an earlier benchmark in OUT")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -35,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
         cfg.scene(name)
     out = Path(args.out)
     bench = benchmark(cfg, args.config, out, scenes, args.resume, args.overwrite, not args.no_extras,
-                      not args.no_progress)
+                      not args.no_progress, not args.extras_only)
     print(write_results(out, bench))
     print(f"written: {out / 'bench.json'}, {out / 'bench.md'}")
     failed = [k for rows in bench["rows"].values() for k, r in rows.items() if r.get("missing_jobs")]
