@@ -12,8 +12,17 @@ from olsd_ros.refine.task import DATA_KEYS as REFINE_DATA_KEYS
 from olsd_ros.spec import get_spec
 from olsd_ros.train.config import load_config
 
-CONFIGS = sorted(p for p in (Path(__file__).resolve().parents[1] / "olsd_ros" / "configs").glob("*.yaml")
-                 if p.name != "bench.yaml")
+CONFIG_DIR = Path(__file__).resolve().parents[1] / "olsd_ros" / "configs"
+CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml") if not p.name.startswith("bench"))
+BENCH_CONFIGS = sorted(CONFIG_DIR.glob("bench*.yaml"))
+
+
+@pytest.mark.parametrize("path", BENCH_CONFIGS, ids=lambda p: p.name)
+def test_shipped_bench_config_loads(path):
+    from olsd_ros.bench.config import load_bench_config
+
+    cfg = load_bench_config(path, CONFIG_DIR.parents[1])
+    assert cfg.scenes and all(s.generation.steps for s in cfg.scenes)
 
 
 def test_the_configs_are_found():

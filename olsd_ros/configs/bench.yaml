@@ -15,12 +15,15 @@ scenes:
     models: models/kitti
     data: data/synth_kitti_val          # olsd synth --preset kitti --seed 900 --sequences 3 --frames 20 --gt-every 5
     sequences: ["00", "01", "02"]
-    generation: {samples: 8, floor_root: data/synth_kitti_train, floor_sequences: ["05"], floor_count: 8}
+    # steps: the model dir's generation default (0, 0) and the completion's 1 + 1 (the benches before 2026-12-19)
+    generation: {samples: 8, floor_root: data/synth_kitti_train, floor_sequences: ["05"], floor_count: 8,
+                 steps: [[0, 0], [1, 1]]}
   indoor:
     models: models/indoor
     data: data/synth_indoor_val         # olsd synth --preset indoor --seed 900 --sequences 3 --frames 20 --gt-every 5
     sequences: ["00", "01", "02"]
-    generation: {samples: 8, floor_root: data/synth_indoor_train, floor_sequences: ["11"], floor_count: 8}
+    generation: {samples: 8, floor_root: data/synth_indoor_train, floor_sequences: ["11"], floor_count: 8,
+                 steps: [[0, 0], [3, 3]]}
 real:
   scene: kitti
   sequence: ../shared/data/semantickitti_mini/sequences/00   # real HDL-64E scans, no voxel GT: accumulated
