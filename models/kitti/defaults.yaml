@@ -6,6 +6,7 @@ latent_steps: 1
 # Unconditional generation (`olsd generate`, the bench's generation rows) draws a scene from noise: the one-step x0
 # estimate is the prior's mean, not a scene. DDIM steps per stage against the 8 ground-truth scenes of synth_kitti_select (seed
 # 700; 8 generated scenes each, MMD^2 / KID / class-share TV): 1 + 1 0.932 / 223005 / 0.631, 10 + 10 0.775 / 207 /
-# 0.202, 50 + 50 0.632 / 70 / 0.159, 100 + 100 0.580 / 59 / 0.161, 200 + 200 0.617 / 56 / 0.164.
+# 0.202, 50 + 50 0.632 / 70 / 0.159, 100 + 100 0.580 / 59 / 0.161, 200 + 200 0.617 / 56 / 0.164
+# (olsd_ros/configs/bench_generation_select.yaml).
 generation_structure_steps: 100
 generation_latent_steps: 100
