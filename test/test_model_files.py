@@ -135,7 +135,8 @@ FAULTS: dict[str, tuple[Callable[[Path], None], str, str]] = {
                                           r"a pickle / torch.save file"),
     "config sizes do not match the weights": (lambda m: wrong_sizes(m / "structure"), "structure/config.yaml",
                                               r"does not describe the weights beside it \(RuntimeError: .*restore"),
-    "latent model trained on another VAE": (other_vae_weights, "vae", r"neither is nor keeps the encoder of the VAE this latent model was trained on"),
+    "latent model trained on another VAE": (other_vae_weights, "vae",
+                                            r"neither is nor keeps the encoder of the VAE this latent model"),
 }
 
 
