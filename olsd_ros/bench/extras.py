@@ -43,12 +43,13 @@ def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
     floor = None if g.floor_root is None else held_out_scenes(g.floor_root, g.floor_sequences, pipe.spec,
                                                               g.floor_count)
     out: dict[str, Any] = {"feature": FEATURE}
-    for structure_steps, latent_steps in g.steps:
+    for i, (structure_steps, latent_steps) in enumerate(g.steps):
         steps = (structure_steps or pipe.generation_steps[0], latent_steps or pipe.generation_steps[1])
         name = f"olsd {steps[0]} + {steps[1]} steps" + (" (default)" if steps == pipe.generation_steps else "")
-        out[name] = generation_scores(pipe, reference, g.samples, *steps, cfg.seed, progress, floor)
-        if out[name].get("floor") is not None:
-            out["real floor"] = out[name]["floor"]
+        out[name] = generation_scores(pipe, reference, g.samples, *steps, cfg.seed, progress,
+                                      floor if i == 0 else None)  # the floor does not depend on the steps
+    if floor is not None:
+        out["real floor"] = next(v for k, v in out.items() if k.startswith("olsd"))["floor"]
     out["dense baseline"] = "not measured: no trained dense-voxel generator in the project"
     return out
 

@@ -47,9 +47,9 @@ class LatentTask:
         data = checked(dict(cfg.data), DATA_KEYS, "latent data")
         if "cache" not in data:
             raise ConfigError("latent data: missing 'cache' (the latent cache directory)")
-        if str(data.get("carving_margin", "voxel")) not in MARGINS:
-            raise ConfigError(f"latent data: carving_margin {data['carving_margin']!r} is not one of "
-                              f"{', '.join(MARGINS)}")
+        self.margin = str(data.get("carving_margin", "voxel"))  # of the scan condition
+        if self.margin not in MARGINS:
+            raise ConfigError(f"latent data: carving_margin {self.margin!r} is not one of {', '.join(MARGINS)}")
         self.train_sequences = sequence_names(data.get("train_sequences"), "train_sequences")
         self.val_sequences = sequence_names(data.get("val_sequences"), "val_sequences")
         self.cache, self.val_cache = str(data["cache"]), str(data.get("val_cache", data["cache"]))
@@ -79,12 +79,11 @@ class LatentTask:
         if model.setdefault("cond_channels", num_channels(spec.num_classes)) != num_channels(spec.num_classes):
             raise ConfigError(f"latent model: cond_channels {model['cond_channels']} differs from the "
                               f"{num_channels(spec.num_classes)} scan-condition channels of {spec.name}")
-        margin = str(data.get("carving_margin", "voxel"))
         device = resolve_device(self.cfg.device)
         build_condition_cache(data["root"], self.train_sequences, data["condition"], spec, data["segment"], device,
-                              margin=margin)
+                              margin=self.margin)
         build_condition_cache(data.get("val_root", data["root"]), self.val_sequences, data["val_condition"], spec,
-                              data["segment"], device, margin=margin)
+                              data["segment"], device, margin=self.margin)
         return str(data["condition"]), str(data["val_condition"])
 
     def _build_caches(self, data: dict[str, Any]) -> str:
