@@ -7,6 +7,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -162,6 +164,17 @@ def test_report_pools_runs_by_summing_their_confusions(seq, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "another setting" in err and "use_labels" in err
     assert main(["report", str(tmp_path / "a"), str(tmp_path / "missing")]) == 2
+
+
+def test_report_into_a_closed_pipe_stops_quietly(seq, tmp_path):
+    """`olsd report RUN | head`: the reader goes away; the CLI exits 141 (SIGPIPE's code) without a traceback."""
+    assert run_cli([str(seq), "--method", "scan", "--out", str(tmp_path / "a"), "--quiet"]) == 0
+    proc = subprocess.Popen([sys.executable, "-m", "olsd_ros.cli.main", "report", str(tmp_path / "a")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # before the child has imported anything, so its first print meets a closed pipe
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141, err
+    assert "Traceback" not in err and "BrokenPipeError" not in err
 
 
 def test_bag_input_matched_to_ground_truth_by_index(seq, tmp_path):
