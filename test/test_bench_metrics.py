@@ -40,6 +40,13 @@ def test_kid_is_seeded_and_clips_the_subset_size():
     assert kid(x, y, 5, 1000, seed=0) == kid(x, y, 5, 7, seed=0)  # subsets hold at most min(M, N) rows
 
 
+def test_kid_of_two_sets_no_larger_than_a_subset_has_no_spread():
+    x, y = _gauss(0, n=8), _gauss(1, n=8, shift=0.5)
+    mean, std = kid(x, y, 20, 1000, seed=0)
+    assert std is None and mean == pytest.approx(kid(x, y, 1, 8, seed=5)[0])  # every subset is the whole set
+    assert kid(x, y, 20, 6, seed=0)[1] > 0  # smaller subsets differ
+
+
 def test_standardise_uses_the_reference_statistics_with_a_floored_scale():
     ref = _gauss(0, shift=3.0)
     ref[:, 0] = 1.0  # a constant dimension is only centred

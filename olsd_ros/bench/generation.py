@@ -105,14 +105,16 @@ def _poly_mmd2(x: np.ndarray, y: np.ndarray) -> float:
 
 
 def kid(x: np.ndarray, y: np.ndarray, num_subsets: int = 100, subset_size: int = 1000,
-        seed: int = 0) -> tuple[float, float]:
+        seed: int = 0) -> tuple[float, float | None]:
     """KID (Binkowski et al. 2018): mean and std over `num_subsets` random subsets (without replacement, of
-    min(subset_size, M, N) rows from each set) of the unbiased MMD^2 with k(a, b) = (a.b / F + 1)^3."""
+    min(subset_size, M, N) rows from each set) of the unbiased MMD^2 with k(a, b) = (a.b / F + 1)^3. The std is
+    None where both sets are no larger than a subset: every subset is then the whole set and shows no spread."""
     size = min(subset_size, len(x), len(y))
     rng = np.random.default_rng(seed)
     values = [_poly_mmd2(x[rng.choice(len(x), size, replace=False)], y[rng.choice(len(y), size, replace=False)])
               for _ in range(num_subsets)]
-    return float(np.mean(values)), float(np.std(values))
+    whole = size == len(x) == len(y)
+    return float(np.mean(values)), None if whole else float(np.std(values))
 
 
 def _scores(features: np.ndarray, reference: np.ndarray, kid_subsets: int, seed: int) -> dict[str, float]:
@@ -167,7 +169,8 @@ def score_scenes(vae: GraphVAE, generated: np.ndarray, reference: np.ndarray, fl
     """MMD / KID of any method's scenes uint8 [M, X, Y, Z] vs reference [R, X, Y, Z] (learning ids) on the
     features of `vae`; floor [S, X, Y, Z] real scenes scored the same way (None: skipped).
 
-    Returns {mmd, kid_mean, kid_std, samples, references, feature, floor: {mmd, kid_mean, kid_std, samples} | None}.
+    Returns {mmd, kid_mean, kid_std (None: see kid), samples, references, feature,
+    floor: {mmd, kid_mean, kid_std, samples} | None}.
     """
     ref = scene_features(vae, torch.from_numpy(np.ascontiguousarray(reference)))
     gen = scene_features(vae, torch.from_numpy(np.ascontiguousarray(generated)))
