@@ -74,8 +74,10 @@ def raw_pickle(stage_dir: Path) -> None:
 
 
 def other_vae_weights(models: Path) -> None:
-    """Valid VAE weights that differ from the ones the latent model was trained on (checksum resealed)."""
+    """Valid VAE weights that differ from the ones the latent model was trained on and do not claim to keep their
+    encoder (the shipped VAE's decoder was trained on a frozen encoder: encoder_from; checksum resealed)."""
     flip_byte(models / "vae" / "model.safetensors")
+    edit_config(models / "vae", lambda c: c["model"].pop("encoder_from", None))
     reseal(models / "vae")
 
 
