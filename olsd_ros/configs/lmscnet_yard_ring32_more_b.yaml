@@ -1,5 +1,6 @@
 # The 32-ring yard baseline (lmscnet_yard_ring32_more.yaml, shipped in models/ring32/lmscnet) continued again for
-# the 1682 s it was short of our seventh stop's yard runs (1450 steps at about 1.15 s each):
+# the 4962 s it is short of our yard runs (models/ring32/README.md: 11,651 s against 6689 s after our stage 2 and
+# its head of the ninth stop; 4500 steps at about 1.0-1.15 s each):
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_yard_ring32_more_b.yaml --init-from models/ring32/lmscnet
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_yard_ring32_more_b.yaml --resume      # to continue
 # Data: data/synth_kitti_yard_all of lmscnet_yard_ring32.yaml.
@@ -21,7 +22,7 @@ model:
   head_channels: 4                # features per voxel of the 3D head
   head_dilations: [1]             # one residual 3x3x3 conv per entry
 train:
-  steps: 1450
+  steps: 4500
   batch_size: 2
   lr: 0.00025
   weight_decay: 0.01
