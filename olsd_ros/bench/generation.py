@@ -117,7 +117,7 @@ def kid(x: np.ndarray, y: np.ndarray, num_subsets: int = 100, subset_size: int =
     return float(np.mean(values)), None if whole else float(np.std(values))
 
 
-def _scores(features: np.ndarray, reference: np.ndarray, kid_subsets: int, seed: int) -> dict[str, float]:
+def _scores(features: np.ndarray, reference: np.ndarray, kid_subsets: int, seed: int) -> dict[str, float | None]:
     x, y = standardise(features, reference), standardise(reference, reference)
     kid_mean, kid_std = kid(x, y, kid_subsets, seed=seed)
     return {"mmd": mmd_rbf(x, y), "kid_mean": kid_mean, "kid_std": kid_std, "samples": len(features)}
