@@ -192,6 +192,23 @@ def test_train_export_reload_generate_and_complete(dataset_root, tmp_path):
     assert (~done[0][known & (x_ref[0, 0] < 0)]).all()
 
 
+def test_conditional_evaluation_scores_the_dropped_condition_too(tmp_path):
+    from toy_scenes import write_toy_sequences
+
+    cond_cfg = TINY.with_name("structure_tiny_cond.yaml")
+    root = write_toy_sequences(tmp_path, {"00": 2, "01": 2}, scans=True)
+    data = {"root": str(root), "train_sequences": ["00"], "val_sequences": ["01"]}
+    task = StructureTask(load_config(cond_cfg, {"data": data}))
+    torch.manual_seed(0)
+    model = task.build_model()
+    torch.nn.init.normal_(model.conv_out.weight, std=0.1)  # zero at init: the output would not see the condition
+    val = task.datasets()[1]
+    metrics = task.evaluate(model, iter([task.collate([val[0], val[1]])]), torch.device("cpu"))
+    steps = [int(t) for t in task.eval_cfg["timesteps"]]
+    assert {f"mse_uncond_t{t}" for t in steps} | {"coarse_iou_1step"} <= set(metrics)
+    assert any(metrics[f"mse_uncond_t{t}"] != metrics[f"mse_t{t}"] for t in steps)  # the condition was dropped
+
+
 def test_structure_eval_scores_hit_cells_and_models(tiny_models):
     from olsd_ros.grid import carving
     from olsd_ros.structure.evaluate import coarse_iou, held_out_frames

@@ -28,6 +28,23 @@ def write_config(path: Path, out: Path, steps: int = 60, workers: int = 0) -> Pa
     return path
 
 
+def test_max_wall_s_stops_evaluates_and_exports_early(tmp_path):
+    path = write_config(tmp_path / "c.yaml", tmp_path / "run")
+    raw = yaml.safe_load(path.read_text())
+    raw["train"]["max_wall_s"] = 1e-9  # reached by the first step
+    path.write_text(yaml.safe_dump(raw))
+    model_dir = Trainer(load_config(path), ToyTask(), progress=False).fit()
+    config, _ = load_model(model_dir, "toy")
+    assert config["provenance"]["steps"] == 1 and config["provenance"]["train"]["max_wall_s"] == 1e-9
+    last = json.loads((tmp_path / "run" / "metrics.jsonl").read_text().splitlines()[-1])
+    assert last["step"] == 1 and last["stopped_at_wall_s"] >= 0 and "val/mse" in last
+    assert yaml.safe_load((tmp_path / "run" / "train_state" / "state.yaml").read_text())["step"] == 1
+    raw["train"]["max_wall_s"] = None  # the budget lifted: --resume goes on to train.steps
+    path.write_text(yaml.safe_dump(raw))
+    model_dir = Trainer(load_config(path), ToyTask(), progress=False).fit(resume=True)
+    assert load_model(model_dir, "toy")[0]["provenance"]["steps"] == 60
+
+
 def test_sampler_is_seeded_sharded_and_resumable():
     full = VirtualIndexSampler(10, seed=1)
     it = iter(full)

@@ -35,3 +35,4 @@ train:
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
+  max_wall_s: 8059                # the 8059 s it is short: the run stops there (evaluated, saved, exported)

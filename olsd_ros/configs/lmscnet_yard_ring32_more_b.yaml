@@ -34,3 +34,4 @@ train:
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
+  max_wall_s: 4962                # the 4962 s it is short: the run stops there (evaluated, saved, exported)

@@ -86,10 +86,11 @@ class StructureTask:
     def evaluate(self, model: nn.Module, batches: Iterator[Batch], device: torch.device) -> dict[str, float]:
         """Denoising MSE at fixed timesteps (seeded noise); the occupancy rate of a few unconditional DDIM samples
         against the validation data's; for a conditional model, the coarse-cell IoU of completions from the
-        validation scans at 1 and `steps` DDIM steps."""
+        validation scans at 1 and `steps` DDIM steps and the denoising MSE with the condition dropped."""
         g = torch.Generator(device=device).manual_seed(self.cfg.seed)
         timesteps, pt, c = [int(t) for t in self.eval_cfg["timesteps"]], self.config.prediction_type, self.config
         mse, occupancy, n = dict.fromkeys(timesteps, 0.0), 0.0, 0
+        mse_uncond = dict.fromkeys(timesteps, 0.0)  # a conditional model's dropped-condition mode (generation)
         hits = {1: [0, 0], int(self.eval_cfg["steps"]): [0, 0]}
         for x0, cond in batches:
             x0 = x0.to(device)
@@ -97,8 +98,10 @@ class StructureTask:
             for t in timesteps:
                 noise = randn(x0.shape, g, device)
                 tt = torch.full((x0.shape[0],), t, device=device)
-                out = model(self.schedule.q_sample(x0, tt, noise), tt, cond)
-                mse[t] += float(F.mse_loss(out, self.schedule.target(x0, noise, tt, pt)))
+                xt, target = self.schedule.q_sample(x0, tt, noise), self.schedule.target(x0, noise, tt, pt)
+                mse[t] += float(F.mse_loss(model(xt, tt, cond), target))
+                if cond is not None:
+                    mse_uncond[t] += float(F.mse_loss(model(xt, tt, None), target))
             occupancy += float((x0 > 0).float().mean())
             n += 1
             for steps, h in hits.items() if cond is not None else ():
@@ -112,6 +115,7 @@ class StructureTask:
                "occupancy_sample": occ_sample, "occupancy_gap": abs(occ_sample - occ_val)}
         if c.conditional:
             out.update({f"coarse_iou_{s}step": h[0] / max(h[1], 1) for s, h in hits.items()})
+            out.update({f"mse_uncond_t{t}": v / max(n, 1) for t, v in mse_uncond.items()})
         return out
 
     def model_config(self) -> dict[str, Any]:

@@ -26,6 +26,8 @@ class OptimConfig:
     ckpt_every: int = 250
     log_every: int = 10
     eval_batches: int = 8
+    max_wall_s: float | None = None  # stop early (evaluate, save, export) once the steps took this long: a
+    #                                  baseline given the same wall clock as the run it is compared with
 
 
 @dataclass

@@ -197,6 +197,19 @@ class Trainer:
             with open(self.out / "metrics.jsonl", "a") as f:
                 f.write(json.dumps(record) + "\n")
 
+    def _out_of_time(self) -> bool:
+        limit = self.cfg.train.max_wall_s
+        return limit is not None and self.wall >= limit
+
+    def _stop_early(self) -> None:
+        """`train.max_wall_s` reached before `train.steps`: log a held-out evaluation of the weights exported."""
+        metrics = {"step": self.step, "stopped_at_wall_s": round(self.wall, 1),
+                   **{f"val/{k}": v for k, v in self.evaluate().items()}}
+        self._log(metrics)
+        if self.progress:
+            tqdm.write(f"train.max_wall_s = {self.cfg.train.max_wall_s} s reached at step {self.step}: "
+                       + json.dumps(metrics))
+
     def fit(self, resume: bool = False, on_eval: Callable[[dict[str, Any]], None] | None = None,
             init_from: str | Path | None = None) -> Path:
         """Train to `train.steps`; `resume` continues `out/train_state`, else `init_from` (a trained stage dir)
@@ -217,7 +230,7 @@ class Trainer:
         bar = tqdm(total=tcfg.steps, initial=self.step, desc=f"train {cfg.stage}", disable=not self.progress,
                    dynamic_ncols=True)
         try:
-            while self.step < tcfg.steps:
+            while self.step < tcfg.steps and not self._out_of_time():
                 t0 = time.perf_counter()
                 model.train()
                 loss, logs = self.task.loss(model, next(batches), self.device)
@@ -242,8 +255,10 @@ class Trainer:
                         tqdm.write(json.dumps(metrics))
                     if on_eval:
                         on_eval(metrics)
-                if self.step % tcfg.ckpt_every == 0 or self.step == tcfg.steps:
+                if self.step % tcfg.ckpt_every == 0 or self.step == tcfg.steps or self._out_of_time():
                     self.save_state()
+            if self._out_of_time() and self.step < tcfg.steps:
+                self._stop_early()
             return self.export() if self.dist.is_main else self.out / "model"
         finally:
             bar.close()
