@@ -358,12 +358,20 @@ class CompletionPipeline:
 
     @torch.no_grad()
     def generate(self, seed: int = 0, structure_steps: int = 0, latent_steps: int = 0,
-                 num_samples: int = 1) -> Completion:
-        """An unconditional scene (steps 0: the model dir's generation default, `generation_steps`)."""
+                 num_samples: int = 1, structure: np.ndarray | None = None) -> Completion:
+        """An unconditional scene (steps 0: the model dir's generation default, `generation_steps`); with
+        `structure` (bool [cx, cy, cz] coarse cells, e.g. a real scene's) stage 1 is skipped and stage 2 fills
+        those cells from nothing."""
         t0, timer, notes = time.perf_counter(), _Timer(self.device), []
         opts = self._resolve_steps(SamplingOptions(structure_steps, latent_steps, seed=seed, num_samples=num_samples),
                                    notes, self.generation_steps)
-        grids, _, split = self._run(None, None, opts, timer)
+        if structure is None:
+            grids, _, split = self._run(None, None, opts, timer)
+        else:
+            split = torch.from_numpy(self._checked_structure(structure)).to(self.device)
+            split = split[None].expand(num_samples, -1, -1, -1).contiguous()
+            notes.append("stage 1 skipped: the given coarse structure")
+            grids, _ = self._semantics(split, None, None, opts, timer, self._generator(seed))
         return self._finish(grids, split, np.zeros(self.spec.grid, dtype=np.uint8), timer, notes, t0)
 
     @torch.no_grad()

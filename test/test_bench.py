@@ -34,7 +34,9 @@ def setup(tmp_path_factory, tiny_models) -> tuple[Path, Path]:
                         "slow": {"structure_steps": 2, "latent_steps": 2}},
            "steps_sweep": [1, 3], "samples_sweep": [2], "sweep_frames": 1,
            "scenes": {"kitti": {"models": str(models), "data": str(tmp / "data"), "sequences": ["00"],
-                                "generation": {"samples": 2, "steps": [[2, 1], [0, 0]]}}}}
+                                "generation": {"samples": 2, "steps": [[2, 1], [0, 0]],
+                                               "floor_root": str(tmp / "data"), "floor_sequences": ["00"],
+                                               "floor_count": 2}}}}
     path = tmp / "bench.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path, tmp
@@ -130,6 +132,9 @@ def test_extras_measured_once_and_tabulated(setup, first_run):
     assert (gen["structure_steps"], gen["latent_steps"]) == (2, 1)
     default = bench["generation"]["kitti"]["olsd 10 + 10 steps (default)"]  # no defaults.yaml: the fallback
     assert (default["structure_steps"], default["latent_steps"]) == (10, 10)
+    given = bench["generation"]["kitti"]["olsd stage 2 on the real floor's structures"]
+    assert given["structure_steps"] is None and given["latent_steps"] == 10 and given["samples"] == 2
+    assert bench["generation"]["kitti"]["real floor"]["samples"] == 2
     dense = bench["sparse_vs_dense"]["kitti"]
     assert dense["scenes"] == 2 and dense["dense"]["cells"][0] == 32 * 32 * 16
     assert dense["sparse"]["rows"]["5"]["mean"] < 32 * 32 * 16  # the graph holds fewer rows than dense cells
@@ -139,6 +144,7 @@ def test_extras_measured_once_and_tabulated(setup, first_run):
     assert cached.stat().st_mtime_ns == stamp
     md = (out / "bench.md").read_text()
     assert "## Generation: kitti" in md and "| olsd 2 + 1 steps | 2 + 1 |" in md and "dense (untrained)" in md
+    assert "| olsd stage 2 on the real floor's structures | given + 10 |" in md
 
 
 def test_extras_only_runs_no_evaluation(setup, tmp_path, capsys):

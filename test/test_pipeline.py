@@ -14,6 +14,7 @@ from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
 from olsd_ros.structure.condition import coarse_state_of_scan
+from olsd_ros.taxonomy import IGNORE
 
 KITTI_MODELS = Path(__file__).resolve().parents[1] / "models" / "kitti"
 STAGES = {"voxelize", "carve", "structure", "graph", "latent", "decode", "observe", "total", "refine"}
@@ -78,6 +79,18 @@ def test_generate_and_extend(pipeline):
     assert np.array_equal(extended.split_grid[:16], kept)  # the known half, occupied and empty cells alike
     with pytest.raises(DataFormatError, match="multiple of 8"):
         pipeline.extend(scene.grid, 3)
+
+
+def test_generate_on_a_given_structure_fills_only_its_cells(pipeline):
+    structure = np.zeros(KITTI.coarse, dtype=bool)
+    structure[4:20, 8:12, :2] = True  # a strip of ground
+    scene = pipeline.generate(seed=1, latent_steps=2, structure=structure)
+    assert np.array_equal(scene.split_grid, structure)
+    occupied = vz.block_any((scene.grid > 0) & (scene.grid != IGNORE), KITTI.coarse_factor)
+    assert occupied.any() and not occupied[~structure].any()
+    assert np.array_equal(scene.grid, pipeline.generate(seed=1, latent_steps=2, structure=structure).grid)
+    with pytest.raises(DataFormatError, match="split grid"):
+        pipeline.generate(structure=structure[:-1])
 
 
 def test_bad_input(pipeline, scan):

@@ -100,6 +100,8 @@ def test_decoder_training_keeps_the_encoder_and_its_latent_models(tmp_path, caps
     sha = read_config(source_dir)["weights"]["sha256"]
     assert read_config(tmp_path / "decoder" / "model")["model"]["encoder_from"]["vae_sha256"] == sha
     LatentModel.check_vae(SimpleNamespace(vae_sha256=sha), tmp_path / "decoder" / "model")  # accepted
+    own = read_config(tmp_path / "decoder" / "model")["weights"]["sha256"]  # latents encoded by the kept encoder
+    LatentModel.check_vae(SimpleNamespace(vae_sha256=own), tmp_path / "decoder" / "model")  # accepted too
     with pytest.raises(CheckpointError, match="neither is nor keeps the encoder"):
         LatentModel.check_vae(SimpleNamespace(vae_sha256="0" * 64), tmp_path / "decoder" / "model")
 

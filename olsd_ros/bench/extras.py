@@ -35,8 +35,8 @@ def _held_out(data: str, sequences: tuple[str, ...], scene: str) -> np.ndarray:
 
 
 def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
-    """MMD / KID of generated scenes at each of the scene's generation steps vs the held-out scenes (and the real
-    floor)."""
+    """MMD / KID of generated scenes at each of the scene's generation steps vs the held-out scenes; with a real
+    floor, also the floor and stage 2 alone on the floor scenes' coarse structures."""
     s = cfg.scene(scene)
     pipe, reference = _pipeline(s.models, scene, cfg.threads), _held_out(s.data, s.sequences, scene)
     g = s.generation
@@ -50,6 +50,10 @@ def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
                                       floor if i == 0 else None)  # the floor does not depend on the steps
     if floor is not None:
         out["real floor"] = next(v for k, v in out.items() if k.startswith("olsd"))["floor"]
+        # which stage limits generation: stage 2 and the decoder alone, on the floor scenes' own structures
+        structures = np.stack([vz.coarse_occupancy((f > 0) & (f != IGNORE), pipe.spec) for f in floor])
+        out["olsd stage 2 on the real floor's structures"] = generation_scores(
+            pipe, reference, len(floor), 0, pipe.generation_steps[1], cfg.seed, progress, structures=structures)
     out["dense baseline"] = "not measured: no trained dense-voxel generator in the project"
     return out
 

@@ -113,7 +113,8 @@ def _generation_table(scene: str, gen: dict[str, Any]) -> list[str]:
             ground = (f"{_pct(g['ground_coverage'])} ({_pct(g['ground_coverage_reference'])})"
                       if "ground_coverage" in g else "-")
             tv = f"{g['class_share_tv']:.3f}" if "class_share_tv" in g else "-"
-            steps = f"{g['structure_steps']} + {g['latent_steps']}" if "structure_steps" in g else "-"
+            steps = (f"{g['structure_steps'] if g['structure_steps'] is not None else 'given'} + {g['latent_steps']}"
+                     if "structure_steps" in g else "-")
             spread = "n/a" if g["kid_std"] is None else f"{g['kid_std']:.4f}"  # None: every subset was the whole set
             lines.append(f"| {name} | {steps} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {spread} | "
                          f"{ground} | {tv} | {g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")

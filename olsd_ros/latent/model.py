@@ -65,8 +65,8 @@ class LatentModel:
         """CheckpointError unless the VAE of `vae_dir` is the one this model's latents come from, or a VAE that kept
         its encoder (vae/pretrained.py `encoder_origin`)."""
         config = read_config(vae_dir)
-        if self.vae_sha256 is not None and encoder_origin(config) != self.vae_sha256:
-            sha = config.get("weights", {}).get("sha256")
+        sha = config.get("weights", {}).get("sha256")
+        if self.vae_sha256 is not None and self.vae_sha256 not in (sha, encoder_origin(config)):
             raise CheckpointError(f"{vae_dir}: VAE {str(sha)[:12]}... neither is nor keeps the encoder of the VAE "
                                   f"this latent model was trained on ({self.vae_sha256[:12]}...)")
 
