@@ -25,6 +25,19 @@ def test_shipped_bench_config_loads(path):
     assert cfg.scenes and all(s.generation.steps for s in cfg.scenes)
 
 
+def test_models_override_replaces_one_scene_and_names_bad_input():
+    from olsd_ros.bench.config import BenchConfigError, load_bench_config, with_models
+
+    cfg = load_bench_config(CONFIG_DIR / "bench.yaml", CONFIG_DIR.parents[1])
+    other = with_models(cfg, ["kitti=runs/candidate"])
+    assert other.scene("kitti").models == "runs/candidate"
+    assert other.scene("indoor").models == cfg.scene("indoor").models and other.real == cfg.real
+    with pytest.raises(BenchConfigError, match="expected SCENE=DIR"):
+        with_models(cfg, ["runs/candidate"])
+    with pytest.raises(BenchConfigError, match="no scene 'street'"):
+        with_models(cfg, ["street=runs/candidate"])
+
+
 def test_the_configs_are_found():
     assert len(CONFIGS) > 20 and any(p.name == "refine_kitti_keep.yaml" for p in CONFIGS)
 

@@ -10,7 +10,7 @@ folder `olsd bench` runs in). Every path is checked before anything runs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -179,6 +179,19 @@ def load_bench_config(path: str | Path, root: str | Path = ".") -> BenchConfig:
         if name not in cfg.settings:
             raise BenchConfigError(f"{path}: setting {name!r} is not defined in `settings` ({sorted(cfg.settings)})")
     return cfg
+
+
+def with_models(cfg: BenchConfig, overrides: list[str]) -> BenchConfig:
+    """cfg with the model dir of each scene named in `overrides` ("SCENE=DIR", e.g. a candidate pipeline dir)
+    replaced."""
+    dirs: dict[str, str] = {}
+    for item in overrides:
+        name, sep, path = item.partition("=")
+        if not sep or not name or not path:
+            raise BenchConfigError(f"--models {item!r}: expected SCENE=DIR, e.g. kitti=runs/candidate")
+        cfg.scene(name)  # names the scenes the config has if it is not one
+        dirs[name] = path
+    return replace(cfg, scenes=tuple(replace(s, models=dirs.get(s.name, s.models)) for s in cfg.scenes))
 
 
 def check_paths(cfg: BenchConfig, scenes: tuple[str, ...]) -> list[str]:

@@ -18,6 +18,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--scenes", nargs="+", help="only these scenes of the config (default: all)")
     p.add_argument("--root", default=".", help="folder the config's relative paths start from")
+    p.add_argument("--models", nargs="+", default=[], metavar="SCENE=DIR",
+                   help="score another model dir for a scene than the config's (e.g. kitti=runs/candidate); "
+                        "use its own --out")
     extras = p.add_mutually_exclusive_group()
     extras.add_argument("--no-extras", action="store_true", help="skip generation MMD/KID and sparse-vs-dense")
     extras.add_argument("--extras-only", action="store_true",
@@ -29,10 +32,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from olsd_ros.bench.config import load_bench_config
+    from olsd_ros.bench.config import load_bench_config, with_models
     from olsd_ros.bench.run import benchmark, write_results
 
-    cfg = load_bench_config(args.config, args.root)
+    cfg = with_models(load_bench_config(args.config, args.root), args.models)
     scenes = tuple(args.scenes) if args.scenes else tuple(s.name for s in cfg.scenes)
     for name in scenes:
         cfg.scene(name)

@@ -51,3 +51,4 @@ train:
   ckpt_every: 100
   log_every: 25
   eval_batches: 3
+  max_wall_s: 3600                # the session's time: stop there (evaluated, saved, exported) if 2400 steps take longer
