@@ -1,0 +1,5 @@
+# A candidate: stage 2 continued on the real-like and residential pairs, and the head continued on its
+# completions (tenth stop); the other stages are the shipped ones of models/kitti (model card).
+vae: ../vae
+structure: ../structure
+segment: ../segment
