@@ -2,6 +2,9 @@
 # generation steps against the checkpoint-choice scenes (seed 700), never the bench's held-out ones; with the real
 # floor and stage 2 alone on the floor scenes' true structures (the same for every stage 1).
 #   olsd bench --config olsd_ros/configs/bench_generation_stage1.yaml --out runs/bench_gen_s1_shipped --extras-only
+#   mkdir -p runs/kitti_s1gen && cp models/kitti/defaults.yaml runs/kitti_s1gen/ && printf '%s\n' \
+#     'vae: ../../models/kitti/vae' 'structure: ../structure_kitti_gen/model' \
+#     'latent: ../../models/kitti/latent' 'segment: ../../models/kitti/segment' > runs/kitti_s1gen/stages.yaml
 #   olsd bench --config olsd_ros/configs/bench_generation_stage1.yaml --out runs/bench_gen_s1_candidate \
 #     --extras-only --models kitti=runs/kitti_s1gen
 # Data: data/synth_kitti_select of bench_generation_select.yaml; the floor: data/synth_kitti_train 05 (stage 1's

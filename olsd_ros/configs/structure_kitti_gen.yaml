@@ -2,7 +2,7 @@
 # samples are what limits generation (2026-12-20: stage 2 and the decoder on the true coarse structures of 8 real
 # scenes score MMD^2 0.407 / KID 13.8 against the held-out scenes, below the real-vs-real floor 0.566 / 46.5; on
 # stage 1's own samples 0.788 / 470): it had trained that mode on 15% of its samples, of 29 streets. This run drops
-# the condition for half the samples and sees 136 streets.
+# the condition for half the samples and sees 136 streets. Tenth stop: no clear generation gain, not shipped (model card).
 #   olsd train structure --config olsd_ros/configs/structure_kitti_gen.yaml --init-from models/kitti/structure
 #   olsd train structure --config olsd_ros/configs/structure_kitti_gen.yaml --resume      # to continue
 # Data (data/synth_kitti_s1gen: links; 136 streets, 450 ground-truth frames):

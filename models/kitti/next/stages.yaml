@@ -1,4 +1,4 @@
-# A candidate: stage 2 continued on the real-like and residential pairs, and the head continued on its
+# A candidate, not shipped: stage 2 continued on the real-like and residential pairs, and the head continued on its
 # completions (tenth stop); the other stages are the shipped ones of models/kitti (model card).
 vae: ../vae
 structure: ../structure
