@@ -206,6 +206,12 @@ def test_cli_complete_generate_extend(models, kitti_seq, tmp_path):
                  "--latent-steps", "2"]) == 0
     assert main(["extend", str(gen), "--shift-x", "64", "--model", str(models), "--out", str(tmp_path / "x.label"),
                  "--structure-steps", "2", "--latent-steps", "2"]) == 0
+    given = tmp_path / "given.label"
+    assert main(["generate", "--model", str(models), "--out", str(given), "--latent-steps", "2",
+                 "--structure-from", str(gen)]) == 0
+    layout = vz.block_any(sk.read_voxel_labels(gen, KITTI.grid) > 0, KITTI.coarse_factor)
+    filled = vz.block_any(sk.read_voxel_labels(given, KITTI.grid) > 0, KITTI.coarse_factor)
+    assert filled.any() and not filled[~layout].any()  # only the given scene's coarse cells are filled
     assert main(["complete", str(tmp_path / "missing.bin"), "--model", str(models), "--out", str(out)]) == 2
 
 

@@ -43,6 +43,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     _common(c, COMPLETION_STEPS)
     c.set_defaults(func=run_complete)
     g = subparsers.add_parser("generate", help="generate a scene unconditionally")
+    g.add_argument("--structure-from", metavar="SCENE",
+                   help="voxel .label file (uint16 raw ids): fill its coarse structure instead of stage 1's (stage "
+                        "2 alone on a given layout)")
     _common(g, 0, "the model dir's defaults.yaml generation_*_steps, else 10")
     g.set_defaults(func=run_generate)
     e = subparsers.add_parser("extend", help="outpaint a scene beyond its +x border")
@@ -106,7 +109,16 @@ def run_generate(args: argparse.Namespace) -> int:
     from olsd_ros.pipeline import CompletionPipeline
 
     pipeline = CompletionPipeline.from_pretrained(args.model, args.device)
-    result = pipeline.generate(args.seed, args.structure_steps, args.latent_steps, args.samples)
+    structure = None
+    if args.structure_from:
+        from olsd_ros.data import semantickitti as sk
+        from olsd_ros.grid import voxelize as vz
+        from olsd_ros.taxonomy import IGNORE
+
+        scene = pipeline.spec.taxonomy.to_learning(sk.read_voxel_labels(args.structure_from, pipeline.spec.grid),
+                                                   args.structure_from)
+        structure = vz.coarse_occupancy((scene > 0) & (scene != IGNORE), pipeline.spec)
+    result = pipeline.generate(args.seed, args.structure_steps, args.latent_steps, args.samples, structure)
     return _write(args, pipeline, result, "generated")
 
 
