@@ -203,7 +203,8 @@ def test_conditional_evaluation_scores_the_dropped_condition_too(tmp_path):
     model = task.build_model()
     torch.nn.init.normal_(model.conv_out.weight, std=0.1)  # zero at init: the output would not see the condition
     val = task.datasets()[1]
-    metrics = task.evaluate(model, iter([task.collate([val[0], val[1]])]), torch.device("cpu"))
+    with torch.no_grad():  # as the trainer calls it
+        metrics = task.evaluate(model, iter([task.collate([val[0], val[1]])]), torch.device("cpu"))
     steps = [int(t) for t in task.eval_cfg["timesteps"]]
     assert {f"mse_uncond_t{t}" for t in steps} | {"coarse_iou_1step"} <= set(metrics)
     assert any(metrics[f"mse_uncond_t{t}"] != metrics[f"mse_t{t}"] for t in steps)  # the condition was dropped
