@@ -389,7 +389,7 @@ class CompletionPipeline:
         t0, timer = time.perf_counter(), _Timer(self.device)
         known = np.zeros_like(scene)
         known[: scene.shape[0] - shift] = scene[shift:]
-        occ = vz.coarse_occupancy((known > 0) & (known != IGNORE), self.spec)
+        occ = vz.grid_structure(known, self.spec)
         cells = shift // step
         state = np.where(occ, carving.OCCUPIED, carving.FREE).astype(np.uint8)
         state[self.spec.coarse[0] - cells:] = carving.UNKNOWN

@@ -17,7 +17,6 @@ from olsd_ros.bench.dense import sparse_vs_dense as measure_sparse_vs_dense
 from olsd_ros.bench.generation import FEATURE, generation_scores, held_out_scenes
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.spec import get_spec
-from olsd_ros.taxonomy import IGNORE
 
 
 @functools.lru_cache(maxsize=2)
@@ -51,7 +50,7 @@ def generation(cfg: BenchConfig, scene: str, progress: bool) -> dict[str, Any]:
     if floor is not None:
         out["real floor"] = next(v for k, v in out.items() if k.startswith("olsd"))["floor"]
         # which stage limits generation: stage 2 and the decoder alone, on the floor scenes' own structures
-        structures = np.stack([vz.coarse_occupancy((f > 0) & (f != IGNORE), pipe.spec) for f in floor])
+        structures = np.stack([vz.grid_structure(f, pipe.spec) for f in floor])
         out["olsd stage 2 on the real floor's structures"] = generation_scores(
             pipe, reference, len(floor), 0, pipe.generation_steps[1], cfg.seed, progress, structures=structures)
     out["dense baseline"] = "not measured: no trained dense-voxel generator in the project"
@@ -62,5 +61,5 @@ def sparse_vs_dense(cfg: BenchConfig, scene: str) -> dict[str, Any]:
     """One denoising step, sparse graph U-Net vs a dense U-Net of the same widths, on the held-out structures."""
     s = cfg.scene(scene)
     pipe, grids = _pipeline(s.models, scene, cfg.threads), _held_out(s.data, s.sequences, scene)
-    splits = np.stack([vz.coarse_occupancy((g > 0) & (g != IGNORE), pipe.spec) for g in grids])
+    splits = np.stack([vz.grid_structure(g, pipe.spec) for g in grids])
     return measure_sparse_vs_dense(pipe, torch.from_numpy(splits), grids=torch.from_numpy(grids))

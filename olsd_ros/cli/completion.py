@@ -113,11 +113,10 @@ def run_generate(args: argparse.Namespace) -> int:
     if args.structure_from:
         from olsd_ros.data import semantickitti as sk
         from olsd_ros.grid import voxelize as vz
-        from olsd_ros.taxonomy import IGNORE
 
         scene = pipeline.spec.taxonomy.to_learning(sk.read_voxel_labels(args.structure_from, pipeline.spec.grid),
                                                    args.structure_from)
-        structure = vz.coarse_occupancy((scene > 0) & (scene != IGNORE), pipeline.spec)
+        structure = vz.grid_structure(scene, pipeline.spec)
     result = pipeline.generate(args.seed, args.structure_steps, args.latent_steps, args.samples, structure)
     return _write(args, pipeline, result, "generated")
 

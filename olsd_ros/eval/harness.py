@@ -128,7 +128,7 @@ class Harness:
             return None
         if truth is None:
             raise DataFormatError("--structure truth needs ground truth for every frame, this one has none")
-        return vz.coarse_occupancy((truth.target != 0) & (truth.target != IGNORE), self.spec)
+        return vz.grid_structure(truth.target, self.spec)
 
     def _labels(self, frame: EvalFrame) -> np.ndarray | None:
         if not self.s.use_labels:

@@ -136,6 +136,12 @@ def coarse_occupancy(occ: np.ndarray, spec: SceneSpec) -> np.ndarray:
     return block_any(occ, spec.coarse_factor)
 
 
+def grid_structure(grid: np.ndarray, spec: SceneSpec) -> np.ndarray:
+    """bool [32, 32, 16]: the split grid of semantic grid uint8 [X, Y, Z]'s occupied voxels (not empty, not
+    ignore)."""
+    return coarse_occupancy((grid != 0) & (grid != IGNORE), spec)
+
+
 def cell_voxels(cells: np.ndarray, spec: SceneSpec) -> np.ndarray:
     """bool [X, Y, Z]: the voxels of the coarse cells set in cells bool [cx, cy, cz] (coarse_occupancy's inverse
     for whole cells)."""
