@@ -290,14 +290,19 @@ def test_patch_autoencoder_overfits():
 
 
 @pytest.mark.parametrize("patch", [(4, 4, 1), (2, 2, 1), (2, 2, 2)])
-def test_patch_decoder_inference_matrices_equal_its_convs(patch):
-    """Without gradients the decoder runs its convs as dense per-patch matrices: the same logits."""
+def test_patch_decoder_matrices_equal_its_convs(patch):
+    """The decoder runs its convs as dense per-patch matrices: the logits and the gradients of the convs."""
     torch.manual_seed(0)
     dec = PatchDecoder(8, 20, patch)
     z = torch.randn(11, 8)
-    with torch.no_grad():
-        fast = dec(z)
-    slow = dec(z)  # gradients on: the conv path
+    fast = dec(z)
+    h = F.silu(dec.mlp(z)).view(11, dec.hidden, *patch)
+    slow = dec.conv2(F.silu(dec.conv1(h)))
     assert fast.shape == slow.shape == (11, 20, *patch)
     assert torch.allclose(fast, slow, atol=1e-5)
     assert not torch.allclose(fast, torch.zeros_like(fast))
+    target = torch.randn_like(slow)
+    grads = [torch.autograd.grad((out * target).sum(), [dec.conv1.weight, dec.conv2.weight, dec.conv2.bias])
+             for out in (fast, slow)]
+    for g_fast, g_slow in zip(*grads, strict=True):
+        assert torch.allclose(g_fast, g_slow, atol=1e-4)

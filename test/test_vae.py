@@ -134,3 +134,36 @@ def test_torchrun_ddp_two_processes(tmp_path):
     assert model is not None
     config = yaml.safe_load((tmp_path / "run" / "model" / "config.yaml").read_text())
     assert config["provenance"]["world_size"] == 2
+
+
+def test_a_wider_decoder_on_the_kept_encoder(tmp_path, capsys):
+    """decoder_channels / decoder_patch_hidden size the decoder alone: the encoder is still the source's, so are
+    the latents; --init-from starts the decoder's unresized tensors from the source and names the fresh ones."""
+    data = write_toy_sequences(tmp_path / "data", {"00": 4, "01": 2})
+    assert main(["train", "vae", "--config", str(write_config(tmp_path, data, 10)), "--no-progress"]) == 0
+    source_dir = tmp_path / "run" / "model"
+    hidden = TINY["patch_hidden"] * 2
+    config = write_config(tmp_path, data, 10, run="wide", encoder_from=str(source_dir),
+                          decoder_patch_hidden=hidden)
+    assert main(["train", "vae", "--config", str(config), "--init-from", str(source_dir), "--no-progress"]) == 0
+    source, wide = load_vae(source_dir), load_vae(tmp_path / "wide" / "model")
+    assert wide.cfg.decoder_patch_hidden == hidden and wide.patch_decoder.hidden == hidden
+    assert wide.cfg.encoder_sizes() == source.cfg.encoder_sizes() and wide.cfg != source.cfg
+    grid = grid_batch(4)
+    assert torch.equal(source.encode(grid)[0].mean, wide.encode(grid)[0].mean)
+    fresh = read_config(tmp_path / "wide" / "model")["provenance"]["init_from"]["fresh"]
+    assert fresh and all(k.startswith("patch_decoder.") for k in fresh)
+    assert "patch_decoder.conv2.bias" not in fresh  # its shape (classes) did not change: it came from the source
+
+    a, b = source.state_dict(), wide.state_dict()
+    first = {k: b[k] for k in b if k not in a or a[k].shape != b[k].shape}
+    assert sorted(first) == sorted(fresh)
+    assert wide.decode(wide.encode(grid)[0].mean, wide.encode(grid)[1]).voxel_logits.shape[1] == KITTI.num_classes
+
+    graph = write_config(tmp_path, data, 10, run="graph", encoder_from=str(source_dir),
+                         decoder_channels=[c * 2 for c in TINY["channels"]])
+    assert main(["train", "vae", "--config", str(graph), "--no-progress"]) == 0
+    wider = load_vae(tmp_path / "graph" / "model")
+    assert wider.cfg.decoder_channel(6) == 2 * wider.cfg.channel(6)
+    assert torch.equal(source.encode(grid)[0].mean, wider.encode(grid)[0].mean)
+    capsys.readouterr()

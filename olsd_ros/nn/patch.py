@@ -101,9 +101,10 @@ def patch_linear(conv: nn.Conv3d, patch: Patch) -> tuple[torch.Tensor, torch.Ten
 class PatchDecoder(nn.Module):
     """[P, in_c] -> logits [P, num_classes, px, py, pz]: MLP -> [P, hidden, px, py, pz] -> 'same' 3D convs.
 
-    Outside training the convs run as their dense per-patch matrices (patch_linear: the same map; a patch of
-    4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is ~2x faster on CPU), and the
-    logits come as a view of class-innermost storage (the argmax over classes reads contiguous memory)."""
+    The convs run as their dense per-patch matrices (patch_linear: the same map, gradients included; a patch of
+    4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is 2-4x faster on CPU, forward and
+    backward), and the logits come as a view of class-innermost storage (the argmax over classes reads contiguous
+    memory)."""
 
     def __init__(self, in_c: int, num_classes: int, patch: Patch, hidden: int = 32):
         super().__init__()
@@ -115,9 +116,6 @@ class PatchDecoder(nn.Module):
 
     def forward(self, z: torch.Tensor) -> torch.Tensor:
         h = F.silu(self.mlp(z))
-        if self.training or torch.is_grad_enabled():
-            h = h.view(z.shape[0], self.hidden, *self.patch)
-            return self.conv2(F.silu(self.conv1(h)))
         weight, bias = patch_linear(self.conv1, self.patch)
         h = F.silu(torch.addmm(bias, h, weight))
         weight, bias = patch_linear(self.conv2, self.patch)

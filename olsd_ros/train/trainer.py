@@ -142,6 +142,9 @@ class Trainer:
         `provenance.init_from` of the exported model."""
         config, state = load_model(stage_dir, self.cfg.stage, self.cfg.spec)
         optional = set(getattr(self.model, "optional_keys", ()))  # parts a model may grow, e.g. a head's inputs
+        resized = self._resized_keys(state)
+        state = {k: v for k, v in state.items() if k not in resized}
+        optional |= set(resized)
         try:
             missing, unexpected = self.model.load_state_dict(state, strict=False)
             if unexpected or set(missing) - optional:
@@ -155,6 +158,16 @@ class Trainer:
         self.init_from = {"dir": str(stage_dir), "sha256": config["weights"]["sha256"],
                           "steps": prov.get("steps"), "wall_time_s": prov.get("wall_time_s"),
                           "data": prov.get("data"), "init_from": prov.get("init_from")}
+        if resized:
+            self.init_from["fresh"] = resized
+
+    def _resized_keys(self, state: dict[str, torch.Tensor]) -> list[str]:
+        """Keys of `state` under the model's `resizable_keys` prefixes (parts a config may resize, e.g. a VAE's
+        decoder) whose shape differs from the model's: they keep their fresh initialization."""
+        prefixes = tuple(getattr(self.model, "resizable_keys", ()))
+        own = self.model.state_dict()
+        return sorted(k for k, v in state.items()
+                      if prefixes and k.startswith(prefixes) and k in own and own[k].shape != v.shape)
 
     def export(self) -> Path:
         """Write the inference model (EMA weights) with its provenance to `out/model`."""

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import torch
 from torch import nn
@@ -54,9 +54,24 @@ class VAEConfig:
     patch_embed: int = 16
     patch_hidden: int = 32
     cross_depth: bool = True
+    decoder_channels: tuple[int, int] | None = None  # at depth 6 and depth 5; None: `channels`
+    decoder_patch_hidden: int | None = None  # None: `patch_hidden`
+
+    @classmethod
+    def from_mapping(cls, sizes: dict) -> VAEConfig:
+        """From a config file's mapping (lists where the fields are tuples)."""
+        tuples = {k: tuple(v) for k, v in sizes.items() if k in ("patch", "channels", "decoder_channels") and v}
+        return cls(**{**sizes, **tuples})
+
+    def encoder_sizes(self) -> VAEConfig:
+        """This config with the decoder-only sizes unset: equal for two VAEs whose encoders are interchangeable."""
+        return replace(self, decoder_channels=None, decoder_patch_hidden=None)
 
     def channel(self, depth: int) -> int:
         return self.channels[DEPTH - depth]
+
+    def decoder_channel(self, depth: int) -> int:
+        return (self.decoder_channels or self.channels)[DEPTH - depth]
 
 
 @dataclass
@@ -85,8 +100,7 @@ class Decoded:
     graphs: OctreeGraphs
 
 
-def _blocks(cfg: VAEConfig, depth: int, n: int) -> nn.ModuleList:
-    c = cfg.channel(depth)
+def _blocks(cfg: VAEConfig, depth: int, n: int, c: int) -> nn.ModuleList:
     types = depth - cfg.full_depth + 1
     return nn.ModuleList([GraphResBlock(c, c, types, cfg.groups) for _ in range(n)])
 
@@ -108,20 +122,27 @@ class GraphVAE(nn.Module):
         self.empty_patch = nn.Parameter(torch.zeros(c6))
         self.leaf_embed = nn.Embedding(types6, c6)
         self.conv_in = GraphConv(c6, c6, num_node_types=types6)
-        self.enc = nn.ModuleDict({"6": _blocks(cfg, 6, cfg.resblocks)})
-        stop = cfg.depth_stop
+        self.enc = nn.ModuleDict({"6": _blocks(cfg, 6, cfg.resblocks, c6)})
+        stop, dc = cfg.depth_stop, cfg.decoder_channel
         if stop == 5:
             self.down = GraphDownsample(c6, cfg.channel(5))
-            self.enc["5"] = _blocks(cfg, 5, cfg.resblocks)
-            self.up = GraphUpsample(cfg.channel(5), c6)
+            self.enc["5"] = _blocks(cfg, 5, cfg.resblocks, cfg.channel(5))
+            self.up = GraphUpsample(dc(5), dc(6))
         c_stop = cfg.channel(stop)
         self.enc_norm = GraphGroupNorm(c_stop, math.gcd(cfg.groups, c_stop))
         self.to_moments = GraphLinear(c_stop, 2 * cfg.latent_dim)
-        self.from_latent = GraphLinear(cfg.latent_dim, c_stop)
-        self.mid = _blocks(cfg, stop, cfg.resblocks)
-        self.dec = nn.ModuleDict({str(d): _blocks(cfg, d, cfg.resblocks) for d in range(stop, DEPTH + 1)})
-        self.split_heads = nn.ModuleDict({str(d): _split_head(cfg.channel(d)) for d in range(stop, DEPTH + 1)})
-        self.patch_decoder = PatchDecoder(c6, cfg.num_classes, cfg.patch, cfg.patch_hidden)
+        self.from_latent = GraphLinear(cfg.latent_dim, dc(stop))
+        self.mid = _blocks(cfg, stop, cfg.resblocks, dc(stop))
+        self.dec = nn.ModuleDict({str(d): _blocks(cfg, d, cfg.resblocks, dc(d)) for d in range(stop, DEPTH + 1)})
+        self.split_heads = nn.ModuleDict({str(d): _split_head(dc(d)) for d in range(stop, DEPTH + 1)})
+        hidden = cfg.decoder_patch_hidden or cfg.patch_hidden
+        self.patch_decoder = PatchDecoder(dc(6), cfg.num_classes, cfg.patch, hidden)
+
+    @property
+    def resizable_keys(self) -> tuple[str, ...]:
+        """State-dict prefixes of the decoder, which `decoder_channels` / `decoder_patch_hidden` may resize: a
+        trainer's --init-from leaves the resized tensors at their fresh initialization."""
+        return tuple(f"{name}." for name, _ in self.named_children() if name not in ENCODER_PARTS)
 
     def encoder_state(self) -> dict[str, torch.Tensor]:
         """The state-dict entries of ENCODER_PARTS: what fixes the latents a grid encodes to."""

@@ -33,7 +33,7 @@ def load_vae(stage_dir: str | Path, device: str | torch.device = "cpu", spec_nam
     where = Path(stage_dir) / "config.yaml"
     sizes = {k: v for k, v in config["model"].items() if k not in TRAINING_KEYS}
     try:
-        cfg = VAEConfig(**{**sizes, "patch": tuple(sizes["patch"]), "channels": tuple(sizes["channels"])})
+        cfg = VAEConfig.from_mapping(sizes)
         model = GraphVAE(cfg)
         model.load_state_dict(state)
     except (TypeError, KeyError, RuntimeError) as exc:

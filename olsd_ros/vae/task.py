@@ -34,9 +34,7 @@ def vae_config(spec_name: str, model: dict[str, Any]) -> VAEConfig:
     unknown = sorted(set(sizes) - known)
     if unknown:
         raise ConfigError(f"model: unknown VAE key(s) {unknown}; known: {sorted(known)}")
-    if "channels" in sizes:
-        sizes["channels"] = tuple(sizes["channels"])
-    return VAEConfig(num_classes=spec.num_classes, patch=spec.patch, **sizes)
+    return VAEConfig.from_mapping({**sizes, "num_classes": spec.num_classes, "patch": spec.patch})
 
 
 def class_weights(dataset: SemanticGridDataset, num_classes: int, patch: tuple[int, int, int], frames: int,
@@ -80,9 +78,10 @@ class VAETask:
         if stage_dir is None:
             return None, {}
         source = load_vae(stage_dir, "cpu", self.cfg.spec)
-        if source.cfg != self.vae_cfg:
-            raise ConfigError(f"model.encoder_from {stage_dir}: its sizes differ from this config's; the decoder "
-                              "trains on that VAE's encoder, so give the model the same sizes")
+        if source.cfg.encoder_sizes() != self.vae_cfg.encoder_sizes():
+            raise ConfigError(f"model.encoder_from {stage_dir}: its encoder sizes differ from this config's; the "
+                              "decoder trains on that VAE's encoder, so give the model the same sizes (only "
+                              "decoder_channels and decoder_patch_hidden may differ)")
         origin = {"dir": str(stage_dir), "vae_sha256": encoder_origin(read_config(stage_dir)),
                   "encoder_sha256": source.encoder_sha256()}
         return origin, source.encoder_state()
@@ -118,7 +117,7 @@ class VAETask:
 
     def model_config(self) -> dict[str, Any]:
         cfg = asdict(self.vae_cfg)
-        cfg["patch"], cfg["channels"] = list(cfg["patch"]), list(cfg["channels"])
+        cfg = {k: list(v) if isinstance(v, tuple) else v for k, v in cfg.items() if v is not None}
         cfg["loss"] = {**self.loss_cfg, "class_weights": [round(float(w), 5) for w in self.weights]}
         if self.encoder_from is not None:
             cfg["encoder_from"] = self.encoder_from
