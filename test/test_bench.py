@@ -185,3 +185,23 @@ def test_real_windows_and_truth_check(setup, tmp_path):
     cfg_path.write_text(yaml.safe_dump(raw))
     with pytest.raises(BenchConfigError, match="real.accumulate"):
         load_bench_config(cfg_path)
+
+
+def test_page_cache_warmed_before_the_first_job(tmp_path, monkeypatch):
+    """run_jobs reads every input once before timing any job; a finished job's input is not read again."""
+    from olsd_ros.bench.run import run_jobs
+
+    seq, bag = tmp_path / "seq", tmp_path / "scan.mcap"
+    (seq / "velodyne").mkdir(parents=True)
+    (seq / "velodyne" / "000000.bin").write_bytes(b"x" * 1000)
+    (seq / "poses.txt").write_bytes(b"y" * 24)
+    bag.write_bytes(b"z" * 7)
+    assert J.warm_page_cache([str(seq), str(bag), str(seq)]) == 1031  # each input once
+
+    events = []
+    monkeypatch.setattr(J, "warm_page_cache", lambda inputs: events.append(("warm", list(inputs))))
+    monkeypatch.setattr(J, "run_job", lambda out, job, threads, png_every: events.append(("run", job.key))
+                        or {"rc": 0})
+    jobs = [J.Job(f"g/e/{i}", "kitti", "kitti", "e", str(p), ()) for i, p in enumerate((seq, bag))]
+    run_jobs(tmp_path / "out", jobs, 1, progress=False)
+    assert events == [("warm", [str(seq), str(bag)]), ("run", "g/e/0"), ("run", "g/e/1")]

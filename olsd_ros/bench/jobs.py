@@ -176,6 +176,20 @@ def is_done(out: Path, job: Job) -> bool:
     return json.loads(meta.read_text()).get("args") == list(job.args)
 
 
+def warm_page_cache(inputs: list[str]) -> int:
+    """Read every file of these inputs (sequence dirs or bags) once, so that the first job reads its frames from
+    the OS page cache as every later job over them does; returns the bytes read."""
+    total = 0
+    for path in dict.fromkeys(inputs):
+        root = Path(path)
+        for f in sorted(root.rglob("*")) if root.is_dir() else [root]:
+            if f.is_file():
+                with open(f, "rb") as fh:
+                    while chunk := fh.read(1 << 24):
+                        total += len(chunk)
+    return total
+
+
 def run_job(out: Path, job: Job, threads: int, png_every: int) -> dict[str, Any]:
     """Run one `olsd eval` child (resuming its own partial report); return and write its job.json record.
 

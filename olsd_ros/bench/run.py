@@ -46,6 +46,7 @@ def run_jobs(out: Path, jobs: list[J.Job], threads: int, progress: bool) -> list
     from tqdm import tqdm
 
     todo = [j for j in jobs if not J.is_done(out, j)]
+    J.warm_page_cache([j.input for j in todo])  # else the first row alone pays the cold disk in its latency
     records = []
     bar = tqdm(todo, desc="bench jobs", unit="job", disable=not progress)
     for job in bar:
