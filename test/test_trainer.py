@@ -135,3 +135,38 @@ def test_init_from_starts_from_trained_weights_and_records_them(tmp_path):
     assert init["dir"] == str(first) and init["steps"] == 40 and len(init["sha256"]) == 64
     with pytest.raises(CheckpointError, match="expected 'toy'"):
         Trainer(cfg, ToyTask(), progress=False).load_init(HERE.parent / "models" / "kitti" / "vae")
+
+
+def test_throughput_times_steps_and_writes_nothing(tmp_path):
+    from olsd_ros.train.throughput import measure
+
+    trainer = Trainer(load_config(write_config(tmp_path / "c.yaml", tmp_path / "run")), ToyTask(), progress=False)
+    before = trainer.model.state_dict()["0.weight"].clone()
+    result = measure(trainer, steps=3, warmup=1, profile_rows=5)
+    assert result.steps == 3 and min(result.data_s, result.forward_s, result.backward_s) > 0
+    assert result.step_s == pytest.approx(result.data_s + result.forward_s + result.backward_s)
+    assert result.steps_per_s == pytest.approx(1.0 / result.step_s)
+    assert result.params == result.trainable == 3 * 16 + 16 + 16 * 2 + 2
+    assert "Self CPU" in result.profile  # the profiler's table
+    assert not torch.equal(before, trainer.model.state_dict()["0.weight"])  # the steps did train
+    assert not (tmp_path / "run").exists()
+    with pytest.raises(ValueError, match="steps"):
+        measure(trainer, steps=0)
+
+
+def test_train_cli_throughput(tmp_path, capsys):
+    from olsd_ros.cli.main import main
+
+    cfg = yaml.safe_load((HERE.parent / "olsd_ros" / "configs" / "vae_tiny.yaml").read_text())
+    from toy_scenes import write_toy_sequences
+
+    data = write_toy_sequences(tmp_path / "data", {"00": 4, "01": 2})
+    cfg = {**cfg, "out": str(tmp_path / "run"), "data": {**cfg["data"], "root": str(data)}}
+    path = tmp_path / "vae.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    assert main(["train", "vae", "--config", str(path), "--throughput", "2", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "steps measured: 2" in out and "steps/s" in out and "forward" in out
+    assert not (tmp_path / "run").exists()
+    assert main(["train", "vae", "--config", str(path), "--throughput", "2", "--resume"]) == 2
+    assert "--throughput" in capsys.readouterr().err

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from olsd_ros.train.trainer import Trainer
 
 # stage -> "module:Task class"; each task builds its model and datasets from a TrainConfig
 TASKS = {
@@ -31,6 +35,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--init-from", metavar="STAGE_DIR",
                    help="start from a trained model of this stage (e.g. models/kitti/vae); fresh optimizer")
     p.add_argument("--no-progress", action="store_true", help="no tqdm bar (logs still go to metrics.jsonl)")
+    p.add_argument("--throughput", type=int, metavar="STEPS",
+                   help="measure this many training steps (after 2 warm-up ones) and print seconds per step by "
+                        "part; trains nothing to disk")
+    p.add_argument("--profile", type=int, default=0, metavar="ROWS",
+                   help="with --throughput: also print the ROWS operators of most self CPU time")
     p.set_defaults(func=run)
 
 
@@ -44,6 +53,31 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"{args.config}: stage is {cfg.stage!r}, but `olsd train {args.stage}` was asked")
     module, name = TASKS[args.stage].split(":")
     task = getattr(importlib.import_module(module), name)(cfg)
-    model_dir = Trainer(cfg, task, progress=not args.no_progress).fit(resume=args.resume, init_from=args.init_from)
+    trainer = Trainer(cfg, task, progress=not args.no_progress)
+    if args.throughput is not None:
+        return _throughput(trainer, args)
+    model_dir = trainer.fit(resume=args.resume, init_from=args.init_from)
     print(f"model written to {model_dir}")
     return 0
+
+
+def _throughput(trainer: Trainer, args: argparse.Namespace) -> int:
+    """`--throughput STEPS`: print seconds per step by part (and the top operators with --profile)."""
+    import torch
+
+    from olsd_ros.config import ConfigError
+    from olsd_ros.train.throughput import measure
+
+    if args.throughput < 1 or args.resume:
+        raise ConfigError("--throughput takes a number of steps >= 1 and no --resume (it trains nothing to disk)")
+    if args.init_from:
+        trainer.load_init(args.init_from)
+    result = measure(trainer, args.throughput, profile_rows=args.profile)
+    cfg = trainer.cfg
+    print(f"{args.stage} {args.config}: batch {cfg.train.batch_size}, {torch.get_num_threads()} thread(s), "
+          f"device {trainer.device}")
+    print("\n".join(result.lines()))
+    if result.profile:
+        print(result.profile)
+    return 0
+

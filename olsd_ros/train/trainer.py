@@ -188,7 +188,28 @@ class Trainer:
         return save_model(self.out / "model", self.ema.shadow.state_dict(), config)
 
     # ---- loop ----------------------------------------------------------------------------------
-    def _loader(self, dataset: Dataset, start: int, seed: int, shard: bool = True) -> Iterator[Any]:
+    def forward(self, model: nn.Module, batch: Any) -> tuple[torch.Tensor, dict[str, float]]:
+        """The task's loss of one batch, in training mode."""
+        model.train()
+        return self.task.loss(model, batch, self.device)
+
+    def backward_and_update(self, loss: torch.Tensor, sched: torch.optim.lr_scheduler.LRScheduler) -> torch.Tensor:
+        """Backward, gradient clipping, optimizer and LR steps, EMA update; returns the gradient norm."""
+        self.opt.zero_grad(set_to_none=True)
+        loss.backward()
+        grad_norm = torch.nn.utils.clip_grad_norm_(self.model.parameters(), self.cfg.train.grad_clip)
+        self.opt.step()
+        sched.step()
+        self.ema.update(self.model)
+        return grad_norm
+
+    def lr_schedule(self) -> torch.optim.lr_scheduler.LambdaLR:
+        """Warmup + cosine over `train.steps`, positioned at the current step."""
+        tcfg = self.cfg.train
+        return torch.optim.lr_scheduler.LambdaLR(
+            self.opt, lambda s: lr_factor(s, tcfg.warmup_steps, tcfg.steps), last_epoch=self.step - 1)
+
+    def loader(self, dataset: Dataset, start: int, seed: int, shard: bool = True) -> Iterator[Any]:
         rank, world = (self.dist.rank, self.dist.world_size) if shard else (0, 1)
         sampler = VirtualIndexSampler(len(dataset), seed, rank, world, start)
         workers = self.cfg.train.num_workers
@@ -199,7 +220,7 @@ class Trainer:
         return iter(loader)
 
     def evaluate(self) -> dict[str, float]:
-        batches = self._loader(self.val_set, 0, self.cfg.seed + 7, shard=False)
+        batches = self.loader(self.val_set, 0, self.cfg.seed + 7, shard=False)
         n = min(self.cfg.train.eval_batches, max(1, len(self.val_set) // self.cfg.train.batch_size))
         with torch.no_grad():
             metrics = self.task.evaluate(self.ema.shadow, (next(batches) for _ in range(n)), self.device)
@@ -237,22 +258,15 @@ class Trainer:
         model: nn.Module = self.model
         if self.dist.enabled:
             model = DistributedDataParallel(self.model, find_unused_parameters=True)
-        sched = torch.optim.lr_scheduler.LambdaLR(
-            self.opt, lambda s: lr_factor(s, tcfg.warmup_steps, tcfg.steps), last_epoch=self.step - 1)
-        batches = self._loader(self.train_set, self.step * tcfg.batch_size, cfg.seed)
+        sched = self.lr_schedule()
+        batches = self.loader(self.train_set, self.step * tcfg.batch_size, cfg.seed)
         bar = tqdm(total=tcfg.steps, initial=self.step, desc=f"train {cfg.stage}", disable=not self.progress,
                    dynamic_ncols=True)
         try:
             while self.step < tcfg.steps and not self._out_of_time():
                 t0 = time.perf_counter()
-                model.train()
-                loss, logs = self.task.loss(model, next(batches), self.device)
-                self.opt.zero_grad(set_to_none=True)
-                loss.backward()
-                grad_norm = torch.nn.utils.clip_grad_norm_(self.model.parameters(), tcfg.grad_clip)
-                self.opt.step()
-                sched.step()
-                self.ema.update(self.model)
+                loss, logs = self.forward(model, next(batches))
+                grad_norm = self.backward_and_update(loss, sched)
                 self.step += 1
                 self.wall += time.perf_counter() - t0
                 bar.update(1)
