@@ -6,7 +6,8 @@ graph res-blocks on the depth-6 dual graph -> (optionally) downsample to depth 5
 Gaussian latent per node of the `depth_stop` graph.
 Decoder: latent -> res-blocks; at every depth from depth_stop to 6 a shared split head predicts
 which nodes split (at depth 6: which patches are non-empty), only split nodes are expanded to the
-next depth, and the patch decoder turns the features of non-empty depth-6 nodes into voxel logits.
+next depth, and the patch decoder turns the features of non-empty depth-6 nodes into voxel logits. Its widths
+may differ from the encoder's (`decoder_channels`, `decoder_patch_hidden`: a wider decoder on a kept encoder).
 Training decodes on the true structure; inference grows it from the split predictions or takes a
 given one (stage 1's coarse grid fixes the octree down to depth 5).
 """
