@@ -146,6 +146,7 @@ def test_throughput_times_steps_and_writes_nothing(tmp_path):
     assert result.steps == 3 and min(result.data_s, result.forward_s, result.backward_s) > 0
     assert result.step_s == pytest.approx(result.data_s + result.forward_s + result.backward_s)
     assert result.steps_per_s == pytest.approx(1.0 / result.step_s)
+    assert result.mean_step_s >= min(result.data_s, result.forward_s, result.backward_s)
     assert result.params == result.trainable == 3 * 16 + 16 + 16 * 2 + 2
     assert "Self CPU" in result.profile  # the profiler's table
     assert not torch.equal(before, trainer.model.state_dict()["0.weight"])  # the steps did train

@@ -19,12 +19,14 @@ from olsd_ros.train.trainer import Trainer
 
 @dataclass(frozen=True)
 class Throughput:
-    """Median seconds per step of each part over the measured steps (after the warm-up ones)."""
+    """Median seconds per step of each part over the measured steps (after the warm-up ones), and their mean
+    total (what a run's wall clock sees: slow steps, e.g. an epoch's first reads, included)."""
 
     steps: int
     data_s: float
     forward_s: float
     backward_s: float
+    mean_step_s: float
     params: int
     trainable: int
     profile: str = ""
@@ -40,7 +42,7 @@ class Throughput:
     def lines(self) -> list[str]:
         return [f"steps measured: {self.steps} (median s per step)",
                 f"data {self.data_s:.3f} s, forward {self.forward_s:.3f} s, backward + update {self.backward_s:.3f} s",
-                f"step {self.step_s:.3f} s = {self.steps_per_s:.3f} steps/s",
+                f"step {self.step_s:.3f} s = {self.steps_per_s:.3f} steps/s (mean step {self.mean_step_s:.3f} s)",
                 f"parameters {self.params:,} ({self.trainable:,} trained)"]
 
 
@@ -79,5 +81,6 @@ def measure(trainer: Trainer, steps: int, warmup: int = 2, profile_rows: int = 0
         parts = [one_step() for _ in range(steps)]
     data, fwd, bwd = (statistics.median(p[i] for p in parts) for i in range(3))
     params = list(trainer.model.parameters())
-    return Throughput(steps, data, fwd, bwd, sum(p.numel() for p in params),
+    mean = statistics.fmean(sum(p) for p in parts)
+    return Throughput(steps, data, fwd, bwd, mean, sum(p.numel() for p in params),
                       sum(p.numel() for p in params if p.requires_grad), table)
