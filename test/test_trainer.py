@@ -122,7 +122,7 @@ def test_init_from_starts_from_trained_weights_and_records_them(tmp_path):
 
     def val_mse() -> float:
         with torch.no_grad():  # as Trainer.evaluate calls it
-            return trainer.task.evaluate(trainer.model, iter([next(trainer._loader(trainer.val_set, 0, 7))]),
+            return trainer.task.evaluate(trainer.model, iter([next(trainer.loader(trainer.val_set, 0, 7))]),
                                          trainer.device)["mse"]
 
     start_mse = val_mse()
