@@ -1,0 +1,325 @@
+stage: vae
+spec: kitti
+model:
+  num_classes: 20
+  patch:
+  - 4
+  - 4
+  - 1
+  full_depth: 3
+  depth_stop: 5
+  channels:
+  - 32
+  - 64
+  latent_dim: 16
+  resblocks: 1
+  groups: 8
+  patch_embed: 16
+  patch_hidden: 16
+  cross_depth: true
+  decoder_patch_hidden: 32
+  loss:
+    beta: 0.001
+    split_weight: 1.0
+    class_weight_power: 0.2
+    weight_frames: 16
+    class_weights:
+    - 0.80529
+    - 1.34065
+    - 2.87343
+    - 4.44513
+    - 4.44513
+    - 4.44513
+    - 2.965
+    - 4.44513
+    - 4.44513
+    - 1.11512
+    - 1.47956
+    - 1.26215
+    - 4.44513
+    - 1.418
+    - 1.98532
+    - 1.0108
+    - 1.90083
+    - 1.25862
+    - 2.00791
+    - 3.63678
+  encoder_from:
+    dir: models/kitti/vae
+    vae_sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
+    encoder_sha256: 28140bea388785c293d85af535efeb7eb2000b9bc1ddb3fdbead3753143ecf30
+provenance:
+  steps: 4000
+  seed: 25
+  wall_time_s: 8822.7
+  world_size: 1
+  device: cpu
+  data:
+    root: data/synth_kitti_s1gen
+    train_sequences:
+    - '00'
+    - '01'
+    - '02'
+    - '03'
+    - '04'
+    - '05'
+    - '06'
+    - '07'
+    - 08
+    - 09
+    - '10'
+    - '11'
+    - '12'
+    - '13'
+    - '14'
+    - '15'
+    - '16'
+    - '17'
+    - '18'
+    - '19'
+    - '20'
+    - '21'
+    - '22'
+    - '23'
+    - '24'
+    - '25'
+    - '26'
+    - '27'
+    - '28'
+    - '29'
+    - '30'
+    - '31'
+    - '32'
+    - '33'
+    - '34'
+    - '35'
+    - '100'
+    - '101'
+    - '102'
+    - '103'
+    - '104'
+    - '105'
+    - '106'
+    - '107'
+    - '108'
+    - '109'
+    - '110'
+    - '111'
+    - '112'
+    - '113'
+    - '114'
+    - '115'
+    - '116'
+    - '117'
+    - '118'
+    - '119'
+    - '120'
+    - '121'
+    - '122'
+    - '123'
+    - '124'
+    - '125'
+    - '126'
+    - '127'
+    - '128'
+    - '129'
+    - '130'
+    - '131'
+    - '132'
+    - '133'
+    - '134'
+    - '135'
+    - '136'
+    - '137'
+    - '138'
+    - '139'
+    - '140'
+    - '141'
+    - '142'
+    - '143'
+    - '144'
+    - '145'
+    - '146'
+    - '147'
+    - '148'
+    - '149'
+    - '150'
+    - '151'
+    - '152'
+    - '153'
+    - '154'
+    - '155'
+    - '156'
+    - '157'
+    - '158'
+    - '159'
+    - '160'
+    - '161'
+    - '162'
+    - '163'
+    - '164'
+    - '165'
+    - '166'
+    - '167'
+    - '168'
+    - '169'
+    - '170'
+    - '171'
+    - '172'
+    - '173'
+    - '174'
+    - '175'
+    - '176'
+    - '177'
+    - '178'
+    - '179'
+    - '180'
+    - '181'
+    - '182'
+    - '183'
+    - '184'
+    - '185'
+    - '186'
+    - '187'
+    - '188'
+    - '189'
+    - '190'
+    - '191'
+    - '192'
+    - '193'
+    - '194'
+    - '195'
+    - '196'
+    - '197'
+    - '198'
+    - '199'
+    val_root: data/synth_kitti_mix
+    val_sequences:
+    - '44'
+    - '45'
+    crop:
+    - 128
+    - 128
+  train:
+    steps: 4000
+    batch_size: 2
+    lr: 0.0005
+    weight_decay: 0.01
+    betas:
+    - 0.9
+    - 0.99
+    warmup_steps: 100
+    grad_clip: 1.0
+    ema_decay: 0.995
+    num_workers: 0
+    eval_every: 500
+    ckpt_every: 100
+    log_every: 10
+    eval_batches: 3
+    max_wall_s: null
+  git_revision: e011c4a5e2685bcfc95320e6714912f5d13c1090
+  torch: 2.13.0+cpu
+  date: '2026-12-20T06:37:47Z'
+  init_from:
+    dir: models/kitti/vae
+    sha256: 72da38276dceb25045dacfc1a5145c523f18a415b24489992248f0e93858ab05
+    steps: 4000
+    wall_time_s: 6343.7
+    data:
+      root: data/synth_kitti_train
+      train_sequences:
+      - '00'
+      - '01'
+      - '02'
+      - '03'
+      - '04'
+      - '05'
+      - '06'
+      - '07'
+      - 08
+      - 09
+      - '10'
+      - '11'
+      - '12'
+      - '13'
+      - '14'
+      - '15'
+      - '16'
+      - '17'
+      - '18'
+      - '19'
+      - '20'
+      - '21'
+      - '22'
+      - '23'
+      - '24'
+      - '25'
+      - '26'
+      - '27'
+      - '28'
+      - '29'
+      val_root: data/synth_kitti_val
+      val_sequences:
+      - '00'
+      - '01'
+      - '02'
+      crop:
+      - 128
+      - 128
+    init_from:
+      dir: models/kitti/vae
+      sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
+      steps: 2000
+      wall_time_s: 4183.9
+      data:
+        root: data/synth_kitti_train
+        train_sequences:
+        - '00'
+        - '01'
+        - '02'
+        - '03'
+        - '04'
+        - '05'
+        val_root: data/synth_kitti_val
+        val_sequences:
+        - '00'
+        - '01'
+        - '02'
+        crop:
+        - 128
+        - 128
+      init_from:
+        dir: models/kitti/vae
+        sha256: 4f24b9fb4d4aa4f1dc2380aad4ff78445deaf1be4349ed9aa7de27eb876be84e
+        steps: 800
+        wall_time_s: 1304.0
+        data:
+          root: data/synth_kitti_train
+          train_sequences:
+          - '00'
+          - '01'
+          - '02'
+          - '03'
+          - '04'
+          - '05'
+          val_root: data/synth_kitti_val
+          val_sequences:
+          - '00'
+          - '01'
+          - '02'
+          crop:
+          - 128
+          - 128
+        init_from: null
+    fresh:
+    - patch_decoder.conv1.bias
+    - patch_decoder.conv1.weight
+    - patch_decoder.conv2.weight
+    - patch_decoder.mlp.0.bias
+    - patch_decoder.mlp.0.weight
+    - patch_decoder.mlp.2.bias
+    - patch_decoder.mlp.2.weight
+format_version: 1
+weights:
+  file: model.safetensors
+  sha256: 77936aeb08d6d57b4bc56e47f4e247f799972f178f8fc76b340ab9c8251e7789
