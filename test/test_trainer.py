@@ -86,11 +86,17 @@ def test_resume_matches_uninterrupted_run(tmp_path):
     cfg_b = write_config(tmp_path / "b.yaml", tmp_path / "b")
     with pytest.raises(KeyboardInterrupt):
         Trainer(load_config(cfg_b), ToyTask(), progress=False).fit(on_eval=interrupt)
+    log = tmp_path / "b" / "metrics.jsonl"
+    cut_off = log.read_text().splitlines()
     resumed = Trainer(load_config(cfg_b), ToyTask(), progress=False)
+    calls, forward = [], resumed.forward
+    resumed.forward = lambda model, batch: (calls.append(1), forward(model, batch))[1]
     resumed.fit(resume=True)
-    assert resumed.step == 60
-    evals = [json.loads(x)["step"] for x in (tmp_path / "b" / "metrics.jsonl").read_text().splitlines() if "val/" in x]
-    assert evals == [20, 40, 40, 60]  # the second run started from the step-20 checkpoint, not from scratch
+    assert resumed.step == 60 and len(calls) == 40  # from the step-20 checkpoint, not from scratch
+    records = [(json.loads(x)["step"], "val/mse" in x) for x in log.read_text().splitlines()]
+    assert records == sorted(set(records)) and records[-1] == (60, True)  # steps past the checkpoint logged once
+    kept = [x for x in cut_off if json.loads(x)["step"] <= 20]
+    assert log.read_text().splitlines()[:len(kept)] == kept and 40 in [json.loads(x)["step"] for x in cut_off]
     for a, b in zip(straight.model.state_dict().values(), resumed.model.state_dict().values(), strict=True):
         torch.testing.assert_close(a, b)
 

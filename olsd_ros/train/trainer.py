@@ -231,6 +231,17 @@ class Trainer:
             with open(self.out / "metrics.jsonl", "a") as f:
                 f.write(json.dumps(record) + "\n")
 
+    def _drop_log_after(self, step: int) -> None:
+        """Drop the records of steps after `step` (the run that was cut off logged past its last checkpoint;
+        the resumed run logs them again)."""
+        path = self.out / "metrics.jsonl"
+        if not (self.dist.is_main and path.is_file()):
+            return
+        lines = path.read_text().splitlines()
+        kept = [line for line in lines if line.strip() and json.loads(line).get("step", 0) <= step]
+        if len(kept) < len(lines):
+            write_text(path, "".join(line + "\n" for line in kept))
+
     def _out_of_time(self) -> bool:
         limit = self.cfg.train.max_wall_s
         return limit is not None and self.wall >= limit
@@ -253,6 +264,8 @@ class Trainer:
         resumed = resume and self.load_state()
         if resume and not resumed and self.dist.is_main:
             print(f"--resume: no state in {self.out / STATE_DIR}, starting from step 0")
+        if resumed:
+            self._drop_log_after(self.step)
         if init_from is not None and not resumed:
             self.load_init(init_from)
         model: nn.Module = self.model
