@@ -1,6 +1,7 @@
 """Hit-voxel segmenter: the loss reads only scored hit voxels, `label_hits` labels exactly the hits with a non-empty
-class, training through `olsd train segment` exports a model that loads (and a damaged one that does not), and a
-short run learns toy scenes whose hit classes are decided by height."""
+class, training through `olsd train segment` exports a model that loads (and a damaged one that does not) and that
+`olsd segment eval` scores as the trainer did, per class too, and a short run learns toy scenes whose hit classes
+are decided by height."""
 
 import json
 import shutil
@@ -141,7 +142,7 @@ def test_config_errors(data_root, tmp_path):
         SegmentTask(load_config(tiny_config(data_root, tmp_path, model={"head_chanels": 2})))
 
 
-def test_train_through_the_cli_exports_a_model_that_loads(data_root, tmp_path):
+def test_train_through_the_cli_exports_a_model_that_loads(data_root, tmp_path, capsys):
     torch.set_num_threads(1)
     assert main(["train", "segment", "--config", str(tiny_config(data_root, tmp_path)), "--no-progress"]) == 0
     records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
@@ -164,6 +165,13 @@ def test_train_through_the_cli_exports_a_model_that_loads(data_root, tmp_path):
     miou = np.mean([((got == c) & (want == c)).sum() / ((got == c) | (want == c)).sum() for c in present])
     assert evals[-1]["val/hit_accuracy"] == pytest.approx(float((got == want).mean()), abs=1e-6)
     assert evals[-1]["val/hit_miou"] == pytest.approx(float(miou), abs=1e-6)
+    capsys.readouterr()
+    assert main(["segment", "eval", "--model", str(model_dir), "--data", str(data_root), "--sequences", "01"]) == 0
+    scores = json.loads(capsys.readouterr().out)
+    assert scores["frames"] == 1 and scores["hit_accuracy"] == pytest.approx(evals[-1]["val/hit_accuracy"], abs=1e-6)
+    names = KITTI.taxonomy.class_names
+    assert scores["hit_iou"] == pytest.approx(
+        {names[c]: float(((got == c) & (want == c)).sum() / ((got == c) | (want == c)).sum()) for c in present})
     with pytest.raises(CheckpointError, match="made for the 'kitti' spec, expected 'indoor'"):
         Segmenter.from_pretrained(model_dir, spec="indoor")
     for key, value, message in (("stage", "lmscnet", "holds a 'lmscnet' model, expected 'segment'"),

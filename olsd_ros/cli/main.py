@@ -13,8 +13,8 @@ import sys
 
 from olsd_ros.errors import OlsdError
 
-SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "structure", "refine", "completion", "eval",
-               "report", "replay", "bench", "demo", "soak", "sim_vs_real", "carving")
+SUBCOMMANDS = ("voxelize", "synth", "bag", "render", "train", "vae", "structure", "segment", "refine", "completion",
+               "eval", "report", "replay", "bench", "demo", "soak", "sim_vs_real", "carving")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -12,16 +12,17 @@ val_sequences, optional val_root (default: root), augment and crop ([cx, cy] ran
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from typing import Any
 
+import numpy as np
 import torch
 from torch import nn
 from torch.utils.data import Dataset
 
 from olsd_ros.lmscnet.dataset import ScanCompletionDataset
 from olsd_ros.lmscnet.task import collate_pairs, network_config, pair_datasets
-from olsd_ros.segment.model import hit_labels, hit_loss, scored_hits
+from olsd_ros.segment.model import Segmenter, hit_labels, hit_loss, scored_hits
 from olsd_ros.spec import get_spec
 from olsd_ros.train.config import TrainConfig
 
@@ -45,6 +46,27 @@ def hit_scores(confusion: torch.Tensor) -> dict[str, float]:
     union = (confusion.sum(0) + confusion.sum(1)).double() - tp
     miou = (tp[present] / union[present]).mean() if present.any() else torch.zeros(())
     return {"hit_accuracy": float(tp.sum() / confusion.sum().clamp_min(1)), "hit_miou": float(miou)}
+
+
+def hit_class_iou(confusion: torch.Tensor, names: tuple[str, ...]) -> dict[str, float]:
+    """IoU of each class 1..C-1 present in the targets of a confusion int64 [C, C] (as hit_scores'), by name."""
+    tp = confusion.diag().double()
+    union = (confusion.sum(0) + confusion.sum(1)).double() - tp
+    return {names[c]: float(tp[c] / union[c]) for c in range(1, len(names)) if confusion[c].sum() > 0}
+
+
+def hit_confusion(segmenter: Segmenter, pairs: Iterable[tuple[np.ndarray, np.ndarray]], num_classes: int,
+                  ) -> torch.Tensor:
+    """int64 [C, C] confusion (rows: target) of a segmenter's labels at the scored hit voxels of (occupancy bool,
+    target uint8 [X, Y, Z]) pairs."""
+    confusion = torch.zeros(num_classes, num_classes, dtype=torch.long)
+    for occupancy, target in pairs:
+        occ, tgt = torch.from_numpy(occupancy), torch.from_numpy(target)
+        scored = scored_hits(occ, tgt)
+        predicted = torch.from_numpy(segmenter.label_hits(occupancy))
+        pairs_idx = tgt[scored].long() * num_classes + predicted[scored].long()
+        confusion += torch.bincount(pairs_idx, minlength=num_classes * num_classes).view(num_classes, num_classes)
+    return confusion
 
 
 class SegmentTask:
