@@ -1,6 +1,7 @@
 # The shipped LMSCNet-style baseline continued for the time ours adds with the wider patch decoder
-# (vae_kitti_wide_decoder.yaml: 8823 s clocked, of which 2820 s paused for a bench, so 6003 s) and the head on its
-# completions (refine_kitti_wide.yaml, about 1500 s with its cache), on the pairs that head gets:
+# (vae_kitti_wide_decoder.yaml: 8823 s clocked, of which 2820 s paused for a bench, so 6003 s), the head on its
+# completions (refine_kitti_wide.yaml, 1864 s with its cache), the front end continued on the mix
+# (segment_kitti_mix.yaml, about 2900 s) and the head on that pipeline's completions (about 2200 s), on their pairs:
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide.yaml --init-from models/kitti/lmscnet
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide.yaml --resume      # to continue
 # Data: data/synth_kitti_mix of refine_kitti_wide.yaml (train: residential 00-13 and real-like 30-35; val 28-29,
@@ -23,7 +24,7 @@ model:
   head_channels: 4                # features per voxel of the 3D head
   head_dilations: [1]             # one residual 3x3x3 conv per entry
 train:
-  steps: 5500
+  steps: 7500
   batch_size: 2
   lr: 0.0003
   weight_decay: 0.01
@@ -35,4 +36,4 @@ train:
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
-  max_wall_s: 7500                # what ours adds with the wider decoder (6003 s) and its head (~1500 s)
+  max_wall_s: 13000               # what ours adds: the wider decoder, the front end and two heads (header)
