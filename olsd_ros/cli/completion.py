@@ -14,11 +14,8 @@ from olsd_ros.models_dir import COMPLETION_MASK_MODE, COMPLETION_STEPS, MASK_MOD
 from olsd_ros.options import SamplingOptions
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from olsd_ros.diffusion import RePaint
     from olsd_ros.pipeline import Completion, CompletionPipeline
-    from olsd_ros.spec import SceneSpec
 
 
 def _common(p: argparse.ArgumentParser, steps: int = 10, shown: str | None = None) -> None:
@@ -114,25 +111,20 @@ def run_generate(args: argparse.Namespace) -> int:
     pipeline = CompletionPipeline.from_pretrained(args.model, args.device)
     structure = None
     if args.structure_from:
+        from olsd_ros.data.ssc_dataset import read_scene
         from olsd_ros.grid import voxelize as vz
 
-        structure = vz.grid_structure(_read_scene(args.structure_from, pipeline.spec), pipeline.spec)
+        structure = vz.grid_structure(read_scene(args.structure_from, pipeline.spec), pipeline.spec)
     result = pipeline.generate(args.seed, args.structure_steps, args.latent_steps, args.samples, structure)
     return _write(args, pipeline, result, "generated")
 
 
-def _read_scene(path: str, spec: SceneSpec) -> np.ndarray:
-    """uint8 [X, Y, Z] learning ids of a SemanticKITTI voxel .label file (uint16 raw ids)."""
-    from olsd_ros.data import semantickitti as sk
-
-    return spec.taxonomy.to_learning(sk.read_voxel_labels(path, spec.grid), path)
-
-
 def run_extend(args: argparse.Namespace) -> int:
+    from olsd_ros.data.ssc_dataset import read_scene
     from olsd_ros.pipeline import CompletionPipeline
 
     pipeline = CompletionPipeline.from_pretrained(args.model, args.device)
-    scene = _read_scene(args.scene, pipeline.spec)
+    scene = read_scene(args.scene, pipeline.spec)
     result = pipeline.extend(scene, args.shift_x, args.seed, args.structure_steps, args.latent_steps,
                              _repaint(args), args.samples)
     return _write(args, pipeline, result, "extended")

@@ -25,6 +25,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from olsd_ros.data import semantickitti as sk
+    from olsd_ros.data.ssc_dataset import read_scene
     from olsd_ros.errors import DataFormatError
     from olsd_ros.spec import get_spec
     from olsd_ros.viz.bev import grid_bev, save_panels, scan_bev
@@ -44,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
         if not path:
             continue
         if path.endswith(".label"):
-            grid = tax.to_learning(sk.read_voxel_labels(path, spec.grid), path)
+            grid = read_scene(path, spec)
         else:
             grid = sk.read_voxel_bits(path, spec.grid).astype(np.uint8) * 255
         present.append(np.unique(grid))

@@ -32,6 +32,11 @@ def scan_path(frame: VoxelFrame) -> Path:
     return frame.label_path.parents[1] / "velodyne" / f"{frame.frame:06d}.bin"
 
 
+def read_scene(path: str | Path, spec: SceneSpec) -> np.ndarray:
+    """uint8 [X, Y, Z] learning ids of a SemanticKITTI voxel `.label` file (uint16 raw ids) of `spec`'s grid."""
+    return spec.taxonomy.to_learning(sk.read_voxel_labels(path, spec.grid), str(path))
+
+
 def list_voxel_frames(root: str | Path, sequences: list[str]) -> list[VoxelFrame]:
     """Every `sequences/<seq>/voxels/NNNNNN.label` under `root`, sorted; DataFormatError if none."""
     root = Path(root)
@@ -60,9 +65,7 @@ class SemanticGridDataset(Dataset):
         return len(self.frames)
 
     def load(self, i: int) -> np.ndarray:
-        f = self.frames[i]
-        raw = sk.read_voxel_labels(f.label_path, self.spec.grid)
-        return self.spec.taxonomy.to_learning(raw, str(f.label_path))
+        return read_scene(self.frames[i].label_path, self.spec)
 
     def __getitem__(self, v: int) -> torch.Tensor:
         """uint8 [X, Y, Z] (or [cx, cy, Z] when cropping)."""

@@ -16,7 +16,7 @@ import torch
 from torch.utils.data import Dataset
 
 from olsd_ros.data import semantickitti as sk
-from olsd_ros.data.ssc_dataset import list_voxel_frames, scan_path
+from olsd_ros.data.ssc_dataset import list_voxel_frames, read_scene, scan_path
 from olsd_ros.errors import DataFormatError
 from olsd_ros.spec import SceneSpec
 from olsd_ros.structure.condition import scan_features
@@ -52,8 +52,7 @@ class ScanStructureDataset(Dataset):
             frame = self.frames[i]
             points = sk.read_scan(scan_path(frame))[:, :3]
             points = points[np.linalg.norm(points, axis=1) <= self.max_range]
-            labels = self.spec.taxonomy.to_learning(sk.read_voxel_labels(frame.label_path, self.spec.grid),
-                                                    str(frame.label_path))
+            labels = read_scene(frame.label_path, self.spec)
             self._cache[i] = (scan_features(points, self.spec, self.max_range, margin=self.margin),
                               split_signal(torch.from_numpy(labels), self.spec).numpy())
         return self._cache[i]

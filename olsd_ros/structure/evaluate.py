@@ -15,7 +15,7 @@ import numpy as np
 import torch
 
 from olsd_ros.data import semantickitti as sk
-from olsd_ros.data.ssc_dataset import list_voxel_frames, scan_path
+from olsd_ros.data.ssc_dataset import list_voxel_frames, read_scene, scan_path
 from olsd_ros.grid import carving
 from olsd_ros.spec import SceneSpec
 from olsd_ros.structure.condition import coarse_state_of_scan, scan_features
@@ -33,7 +33,7 @@ def held_out_frames(root: str | Path, sequences: Sequence[str], spec: SceneSpec,
     out = []
     for f in list_voxel_frames(root, list(sequences)):
         points = sk.read_scan(scan_path(f))[:, :3]
-        labels = spec.taxonomy.to_learning(sk.read_voxel_labels(f.label_path, spec.grid), str(f.label_path))
+        labels = read_scene(f.label_path, spec)
         state = coarse_state_of_scan(points, spec, margin=margin)
         out.append((split_signal(torch.from_numpy(labels), spec), state, scan_features(points, spec, 80.0, state)))
     return out
