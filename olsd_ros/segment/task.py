@@ -62,11 +62,16 @@ def hit_confusion(segmenter: Segmenter, pairs: Iterable[tuple[np.ndarray, np.nda
     confusion = torch.zeros(num_classes, num_classes, dtype=torch.long)
     for occupancy, target in pairs:
         occ, tgt = torch.from_numpy(occupancy), torch.from_numpy(target)
-        scored = scored_hits(occ, tgt)
-        predicted = torch.from_numpy(segmenter.label_hits(occupancy))
-        pairs_idx = tgt[scored].long() * num_classes + predicted[scored].long()
-        confusion += torch.bincount(pairs_idx, minlength=num_classes * num_classes).view(num_classes, num_classes)
+        confusion += hit_pairs(tgt, torch.from_numpy(segmenter.label_hits(occupancy)), scored_hits(occ, tgt),
+                               num_classes)
     return confusion
+
+
+def hit_pairs(target: torch.Tensor, predicted: torch.Tensor, scored: torch.Tensor, num_classes: int) -> torch.Tensor:
+    """int64 [C, C] counts of (target, predicted) ids over the True voxels of `scored` (all [B, X, Y, Z] or
+    [X, Y, Z])."""
+    pairs = target[scored].long() * num_classes + predicted[scored].long()
+    return torch.bincount(pairs, minlength=num_classes * num_classes).view(num_classes, num_classes).cpu()
 
 
 class SegmentTask:
@@ -101,9 +106,7 @@ class SegmentTask:
             occupancy, target = (t.to(device) for t in batch)
             logits = model(occupancy)
             ce += float(hit_loss(logits, occupancy, target, weights))
-            scored = scored_hits(occupancy, target)
-            pairs = target[scored].long() * c + hit_labels(logits, occupancy)[scored].long()
-            confusion += torch.bincount(pairs, minlength=c * c).view(c, c).cpu()
+            confusion += hit_pairs(target, hit_labels(logits, occupancy), scored_hits(occupancy, target), c)
             n += 1
         return {"ce": ce / max(n, 1), **hit_scores(confusion)}
 
