@@ -1,7 +1,8 @@
 # The shipped LMSCNet-style baseline continued for the time ours adds with the wider patch decoder
 # (vae_kitti_wide_decoder.yaml: 8823 s clocked, of which 2820 s paused for a bench, so 6003 s), the head on its
 # completions (refine_kitti_wide.yaml, 1864 s with its cache), the front end continued on the mix
-# (segment_kitti_mix.yaml, about 2900 s) and the head on that pipeline's completions (about 2200 s), on their pairs:
+# (segment_kitti_mix.yaml, 3094 s) and the head on that pipeline's completions (refine_kitti_fe.yaml, 2587 s with its
+# cache): 13,548 s, on their pairs (the run was started with 7500 s and 5500 steps, raised at step 400):
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide.yaml --init-from models/kitti/lmscnet
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide.yaml --resume      # to continue
 # Data: data/synth_kitti_mix of refine_kitti_wide.yaml (train: residential 00-13 and real-like 30-35; val 28-29,
@@ -36,4 +37,4 @@ train:
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
-  max_wall_s: 13000               # what ours adds: the wider decoder, the front end and two heads (header)
+  max_wall_s: 13548               # what ours adds: the wider decoder, the front end and two heads (header)
