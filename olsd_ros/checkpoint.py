@@ -133,8 +133,10 @@ def _read_weights(path: Path, expected_sha256: str, where: Path) -> dict[str, to
         raise CheckpointError(f"{path}: unreadable safetensors file ({exc}); restore or re-save the model") from None
 
 
-def load_model(stage_dir: str | Path, stage: str, spec_name: str | None = None) -> tuple[dict[str, Any], dict]:
-    """(config, state dict) of a stage directory, after checking version, stage, spec and checksum.
+def load_model(stage_dir: str | Path, stage: str | tuple[str, ...],
+               spec_name: str | None = None) -> tuple[dict[str, Any], dict]:
+    """(config, state dict) of a stage directory, after checking version, stage (one of `stage`), spec and
+    checksum.
 
     Weights are read only by safetensors; every failure is a CheckpointError naming the file and the fix.
     """
@@ -142,9 +144,11 @@ def load_model(stage_dir: str | Path, stage: str, spec_name: str | None = None) 
     config = read_config(stage_dir)
     where = stage_dir / CONFIG
     _check_format(where, config)
-    if config.get("stage") != stage:
-        raise CheckpointError(f"{where}: holds a {config.get('stage')!r} model, expected {stage!r}; "
-                              f"put the {stage} model in {stage_dir}")
+    stages = (stage,) if isinstance(stage, str) else stage
+    if config.get("stage") not in stages:
+        expected = " or ".join(repr(s) for s in stages)
+        raise CheckpointError(f"{where}: holds a {config.get('stage')!r} model, expected {expected}; "
+                              f"put the {stages[0]} model in {stage_dir}")
     if spec_name is not None and config.get("spec") != spec_name:
         raise CheckpointError(f"{where}: made for the {config.get('spec')!r} spec, expected {spec_name!r}; "
                               f"use models trained for {spec_name!r} (all stages of one model dir share a spec)")

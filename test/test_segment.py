@@ -1,7 +1,7 @@
 """Hit-voxel segmenter: the loss reads only scored hit voxels, `label_hits` labels exactly the hits with a non-empty
-class, training through `olsd train segment` exports a model that loads (and a damaged one that does not) and that
-`olsd segment eval` scores as the trainer did, per class too, and a short run learns toy scenes whose hit classes
-are decided by height."""
+class, training through `olsd train segment` exports a model that loads (as does the same network saved as an
+`lmscnet` stage; a damaged one does not) and that `olsd segment eval` scores as the trainer did, per class too,
+and a short run learns toy scenes whose hit classes are decided by height."""
 
 import json
 import shutil
@@ -174,7 +174,11 @@ def test_train_through_the_cli_exports_a_model_that_loads(data_root, tmp_path, c
         {names[c]: float(((got == c) & (want == c)).sum() / ((got == c) | (want == c)).sum()) for c in present})
     with pytest.raises(CheckpointError, match="made for the 'kitti' spec, expected 'indoor'"):
         Segmenter.from_pretrained(model_dir, spec="indoor")
-    for key, value, message in (("stage", "lmscnet", "holds a 'lmscnet' model, expected 'segment'"),
+    as_baseline = tmp_path / "as_lmscnet"  # the baseline's network (stage lmscnet) serves as a front end too
+    shutil.copytree(model_dir, as_baseline)
+    (as_baseline / "config.yaml").write_text(yaml.safe_dump({**meta, "stage": "lmscnet"}))
+    np.testing.assert_array_equal(Segmenter.from_pretrained(as_baseline, spec="kitti").label_hits(occ), labels)
+    for key, value, message in (("stage", "vae", "holds a 'vae' model, expected 'segment' or 'lmscnet'"),
                                 ("model", {**meta["model"], "head_channels": 3}, "does not describe the weights")):
         damaged = tmp_path / f"damaged_{key}"
         shutil.copytree(model_dir, damaged)

@@ -23,6 +23,7 @@ from olsd_ros.eval.settings import EvalSettings
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.clean import clean_points
 from olsd_ros.lmscnet.config import LMSCNetConfig
+from olsd_ros.lmscnet.model import STAGE as LMSCNET_STAGE
 from olsd_ros.lmscnet.model import LMSCNet, predict_labels
 from olsd_ros.models_dir import stage_dir
 from olsd_ros.options import SamplingOptions
@@ -30,7 +31,6 @@ from olsd_ros.spec import SceneSpec, get_spec
 from olsd_ros.taxonomy import IGNORE
 
 METHODS = ("olsd", "scan", "lmscnet")
-LMSCNET_STAGE = "lmscnet"
 
 
 @dataclass

@@ -17,6 +17,8 @@ from torch import nn
 
 from olsd_ros.nn.conv3d import Conv3d
 
+STAGE = "lmscnet"
+
 
 def group_norm(channels: int, groups: int) -> nn.GroupNorm:
     """GroupNorm with the largest group count <= `groups` that divides `channels`."""

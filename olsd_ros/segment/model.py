@@ -13,6 +13,7 @@ from olsd_ros.checkpoint import CONFIG, CheckpointError, describes_weights, load
 from olsd_ros.config import ConfigError, resolve_device
 from olsd_ros.errors import DataFormatError
 from olsd_ros.lmscnet.config import LMSCNetConfig
+from olsd_ros.lmscnet.model import STAGE as LMSCNET_STAGE
 from olsd_ros.lmscnet.model import LMSCNet
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
@@ -60,9 +61,10 @@ class Segmenter:
     @classmethod
     def from_pretrained(cls, stage_dir: str | Path, device: torch.device | str = "cpu",
                         spec: str | None = None) -> Segmenter:
-        """Load `stage_dir` (config.yaml + model.safetensors of `olsd train segment`, checksum-verified); `spec`
-        checks the preset; CheckpointError naming the file when anything does not fit."""
-        meta, state = load_model(stage_dir, STAGE, spec)
+        """Load `stage_dir` (config.yaml + model.safetensors of `olsd train segment`, or of `olsd train lmscnet`:
+        the same network trained to complete, read at the hits; checksum-verified); `spec` checks the preset;
+        CheckpointError naming the file when anything does not fit."""
+        meta, state = load_model(stage_dir, (STAGE, LMSCNET_STAGE), spec)
         with describes_weights(stage_dir):
             try:
                 config = LMSCNetConfig.from_dict({k: v for k, v in meta["model"].items() if k != "class_weights"})
