@@ -203,6 +203,19 @@ def test_stage_dir_accepts_the_pipeline_folder(tmp_path):
     assert stage_dir(tmp_path, "lmscnet") == tmp_path  # nothing there: the loader names the missing config
 
 
+def test_the_bench_takes_the_baseline_a_model_dir_names_in_stages_yaml(tmp_path):
+    from olsd_ros.bench.config import Scene
+
+    own = tmp_path / "own"
+    (own / "lmscnet").mkdir(parents=True)
+    (own / "lmscnet" / "config.yaml").write_text("stage: lmscnet\n")
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    (shared / "stages.yaml").write_text("lmscnet: ../own/lmscnet\n")
+    assert Path(Scene("kitti", str(own), "d", ("00",)).lmscnet) == own / "lmscnet"
+    assert Path(Scene("kitti", str(shared), "d", ("00",)).lmscnet).resolve() == (own / "lmscnet").resolve()
+
+
 def test_safetensors_whose_header_length_starts_like_a_pickle_load(tmp_path):
     """A safetensors file starts with its header length (u64 little-endian): 0x80 in the low byte is not a pickle."""
     from olsd_ros.checkpoint import load_model, save_model

@@ -48,7 +48,8 @@ class Generation:
 @dataclass(frozen=True)
 class Scene:
     name: str
-    models: str                     # pipeline model dir (vae/, structure/, latent/); lmscnet/ inside if trained
+    models: str                     # pipeline model dir (vae/, structure/, latent/); lmscnet/ inside (or named in
+                                    # its stages.yaml) if trained
     data: str                       # held-out root with sequences/NN/{velodyne,labels,voxels}
     sequences: tuple[str, ...]
     frames: int | None = None       # GT frames per sequence (None: all)
@@ -56,7 +57,7 @@ class Scene:
 
     @property
     def lmscnet(self) -> str:
-        return str(Path(self.models) / "lmscnet")
+        return str(stage_path(self.models, "lmscnet"))
 
 
 @dataclass(frozen=True)
