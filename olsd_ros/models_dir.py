@@ -125,7 +125,7 @@ def _defaults(model_dir: str | Path) -> tuple[Path, dict | None]:
         raise OlsdError(f"{path}: not YAML ({exc})") from None
     if not isinstance(values, dict):
         raise OlsdError(f"{path}: must be a mapping (structure_steps, latent_steps, generation_structure_steps, "
-                       "generation_latent_steps, carving_margin)")
+                       "generation_latent_steps, carving_margin, front_end_fill)")
     return path, values
 
 
@@ -165,3 +165,15 @@ def carving_margin(model_dir: str | Path) -> str:
     if margin not in MARGINS:
         raise OlsdError(f"{path}: carving_margin {margin!r} is not one of {', '.join(MARGINS)}")
     return margin
+
+
+def front_end_fill(model_dir: str | Path) -> bool:
+    """Whether the model dir's pipeline fills the decoded completion with the segmentation front end's own
+    completion (`front_end_fill` of its defaults.yaml, default false): before the refinement head, every voxel
+    that is empty, not carved and that the front end (an LMSCNet) predicts occupied takes the front end's class,
+    and the head, trained on such inputs, decides. OlsdError naming the file when it is not a boolean."""
+    path, values = _defaults(model_dir)
+    fill = False if values is None else values.get("front_end_fill", False)
+    if not isinstance(fill, bool):
+        raise OlsdError(f"{path}: front_end_fill must be true or false, got {fill!r}")
+    return fill

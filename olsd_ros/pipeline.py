@@ -27,7 +27,7 @@ from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.clean import clean_points
-from olsd_ros.grid.observation import enforce_observation
+from olsd_ros.grid.observation import enforce_observation, fill_unseen
 from olsd_ros.latent.blend import known_latents, seen_share
 from olsd_ros.latent.condition import cell_condition
 from olsd_ros.latent.graphs import LATENT_DEPTH, latent_graphs
@@ -41,6 +41,7 @@ from olsd_ros.models_dir import (
     carving_margin,
     check_model_dir,
     default_steps,
+    front_end_fill,
     generation_steps,
     stage_path,
 )
@@ -105,11 +106,13 @@ class CompletionPipeline:
                  device: torch.device, segmenter: Segmenter | None = None,
                  default_steps: tuple[int, int] = (FALLBACK_STEPS, FALLBACK_STEPS),
                  refiner: Refiner | None = None, carving_margin: str = "voxel",
-                 generation_steps: tuple[int, int] = (GENERATION_FALLBACK_STEPS, GENERATION_FALLBACK_STEPS)) -> None:
+                 generation_steps: tuple[int, int] = (GENERATION_FALLBACK_STEPS, GENERATION_FALLBACK_STEPS),
+                 front_end_fill: bool = False) -> None:
         self.spec, self.vae, self.structure, self.latent, self.device = spec, vae, structure, latent, device
         self.segmenter, self.default_steps, self.refiner = segmenter, default_steps, refiner
         self.carving_margin = carving_margin  # grid.carving.MARGINS: how rays carve, as the stages were trained
         self.generation_steps = generation_steps  # (structure, latent) DDIM steps of `generate` where 0 is given
+        self.front_end_fill = front_end_fill  # the front end's completion fills the decoded one (models_dir)
 
     @classmethod
     def from_pretrained(cls, model_dir: str | Path, device: str = "auto",
@@ -138,7 +141,7 @@ class CompletionPipeline:
         if (dirs[REFINE_STAGE] / "config.yaml").is_file():
             refiner = Refiner.from_pretrained(model_dir, dev, spec.name)
         return cls(spec, vae, structure, latent, dev, segmenter, default_steps(model_dir), refiner,
-                   carving_margin(model_dir), generation_steps(model_dir))
+                   carving_margin(model_dir), generation_steps(model_dir), front_end_fill(model_dir))
 
     # ---- inputs --------------------------------------------------------------------------------
     def _points(self, points: np.ndarray, labels: np.ndarray | None, max_range: float,
@@ -280,7 +283,9 @@ class CompletionPipeline:
         (`conditioning` learned, the auto default: the sparse encoding of a cell's few hits is no anchor) or as
         well (both). keep_observed (the default; off only for ablations) applies the observation to the decoded
         grids: every hit voxel occupied (with its label where known, else a class the prediction gives nearby),
-        every voxel carved by the scan's rays (mask_mode tristate) empty; then the refinement head (`refine/`, if
+        every voxel carved by the scan's rays (mask_mode tristate) empty; with the model dir's front_end_fill
+        (models_dir.front_end_fill; a front end that labeled the hits) the voxels still empty and not carved that
+        the front end's own completion occupies take its class; then the refinement head (`refine/`, if
         the model dir has one and `refine`) re-labels the voxels not carved, seeing the scan's fine tri-state, and
         the observation holds for its output too. min_seen (blending): a non-empty
         cell's latent is pinned to its encoded hits only when the scan saw at least this share of its voxels
@@ -324,9 +329,13 @@ class CompletionPipeline:
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
             grids, _, split = self._run(None, None, opts, timer)
             return self._finish(grids, split, observed, timer, notes, t0)
+        front = None  # the front end's own completion, which fills the decoded one (front_end_fill)
         if labels is None and segment and self.segmenter is not None:
             with timer("segment"):
-                observed = self.segmenter.label_hits(observed > 0)
+                if self.front_end_fill:
+                    observed, front = self.segmenter.label_and_complete(observed > 0)
+                else:
+                    observed = self.segmenter.label_hits(observed > 0)
             notes.append("hit voxels labeled by the segmentation front end (the scan has no labels)")
         known = observed if ((observed > 0) & (observed != IGNORE)).any() else None
         with timer("carve"):
@@ -343,6 +352,8 @@ class CompletionPipeline:
         if keep_observed:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)
+                if front is not None:
+                    grids = fill_unseen(grids, fine, front)
             if refine:
                 with timer("refine"):
                     grids = self.refiner.apply(grids, fine, decoded)

@@ -17,7 +17,7 @@ from ros_helpers import ros_test_context
 from olsd_ros.data import pointcloud2 as pc2
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.grid.observation import enforce_observation
+from olsd_ros.grid.observation import enforce_observation, fill_unseen
 from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
@@ -78,6 +78,25 @@ def test_enforce_observation_pins_hits_and_carved_voxels_only(seed, samples, wit
         if hit_labels is not None:
             kept &= (hit_labels == 0) | (hit_labels == IGNORE)
         assert np.array_equal(g[kept], before[kept])  # an unlabeled hit keeps the class the model gave it
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.integers(0, 2**31 - 1), st.integers(1, 2))
+def test_fill_unseen_fills_only_empty_uncarved_voxels(seed, samples):
+    rng = np.random.default_rng(seed)
+    shape = (6, 5, 4)
+    grids = torch.from_numpy(rng.choice([0, 0, 3, 9], (samples, *shape)).astype(np.uint8))
+    state = rng.integers(0, 3, shape).astype(np.uint8)
+    other = rng.choice([0, 0, 5, 11], shape).astype(np.uint8)
+    before = enforce_observation(grids, state)
+    out = fill_unseen(before, state, other).numpy()
+    filled = (before.numpy() == 0) & (state != carving.FREE) & (other != 0)
+    assert filled.any()
+    for g, b in zip(out, before.numpy(), strict=True):
+        assert not g[state == carving.FREE].any()  # carving still holds
+        assert np.array_equal(g[b != 0], b[b != 0])  # nothing occupied changes class
+    assert np.array_equal(out[filled], np.broadcast_to(other, out.shape)[filled])
+    assert np.array_equal(out[~filled], before.numpy()[~filled])
 
 
 def test_unlabeled_empty_hit_takes_a_neighbouring_class():

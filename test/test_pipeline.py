@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 from olsd_ros.cli.main import main
 from olsd_ros.data import semantickitti as sk
@@ -130,6 +131,7 @@ def _sharing_dir(models: Path, root: Path, shared: dict[str, str]) -> Path:
     for stage in ("vae", "structure", "latent", "segment", "refine"):
         if stage not in shared:
             shutil.copytree(models / stage, own / stage)
+    own.mkdir(parents=True, exist_ok=True)
     (own / "stages.yaml").write_text(yaml.safe_dump(shared))
     return own
 
@@ -145,6 +147,34 @@ def test_a_model_dir_takes_stages_named_in_stages_yaml(models, pipeline, scan, t
     a = shared.complete(points, None, SamplingOptions(2, 2, seed=3))
     b = pipeline.complete(points, None, SamplingOptions(2, 2, seed=3))
     assert "refine" in a.timings_ms and np.array_equal(a.grid, b.grid)
+
+
+def test_front_end_fill_adds_the_front_ends_completion_where_the_decoded_one_is_empty(models, pipeline, scan,
+                                                                                     tmp_path):
+    import os
+
+    from olsd_ros.checkpoint import CheckpointError
+    from olsd_ros.grid.observation import fill_unseen
+
+    rel = os.path.relpath(models, tmp_path / "own")
+    own = _sharing_dir(models, tmp_path, {s: f"{rel}/{s}" for s in ("vae", "structure", "latent", "segment",
+                                                                     "refine")})
+    (own / "defaults.yaml").write_text("front_end_fill: true\n")
+    with pytest.raises(CheckpointError, match="front_end_fill"):  # the head was trained on unfilled inputs
+        CompletionPipeline.from_pretrained(own, "cpu")
+    (own / "stages.yaml").write_text((own / "stages.yaml").read_text().replace(f"refine: {rel}/refine\n", ""))
+    filled = CompletionPipeline.from_pretrained(own, "cpu")
+    points, _ = scan
+    a = filled.complete(points, None, SamplingOptions(2, 2, seed=3))
+    b = pipeline.complete(points, None, SamplingOptions(2, 2, seed=3), refine=False)
+    hits, front = pipeline.segmenter.label_and_complete(vz.occupancy(points, KITTI))
+    assert np.array_equal(hits, pipeline.segmenter.label_hits(vz.occupancy(points, KITTI)))
+    want = fill_unseen(torch.from_numpy(b.grid)[None], b.visibility, front)[0].numpy()
+    assert np.array_equal(a.grid, want) and (a.grid != b.grid).any()
+    assert not a.grid[a.visibility == carving.FREE].any()
+    (own / "defaults.yaml").write_text("front_end_fill: 1\n")
+    with pytest.raises(OlsdError, match="front_end_fill must be true or false"):
+        CompletionPipeline.from_pretrained(own, "cpu")
 
 
 def test_a_model_dirs_carving_margin_reaches_every_carving(models, scan, tmp_path):

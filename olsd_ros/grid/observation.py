@@ -78,3 +78,12 @@ def enforce_observation(grids: torch.Tensor, state: np.ndarray, hit_labels: np.n
         fallback = _common_class(out)[:, None, None, None].expand_as(out)
         out = torch.where(holes, torch.where(grown > 0, grown, fallback), out)
     return out
+
+
+def fill_unseen(grids: torch.Tensor, state: np.ndarray, other: np.ndarray) -> torch.Tensor:
+    """grids uint8 [S, X, Y, Z] with every voxel that is empty there, not carved (state uint8 [X, Y, Z] not FREE)
+    and occupied in `other` uint8 [X, Y, Z] (another completion of the same scan, learning ids) given other's
+    class; occupied voxels and carved ones are left as they are, so the observation still holds."""
+    st = torch.from_numpy(np.ascontiguousarray(state)).to(grids.device)
+    extra = torch.from_numpy(np.ascontiguousarray(other)).to(grids.device)
+    return torch.where((grids == 0) & (st != FREE) & (extra != 0), extra, grids)

@@ -9,7 +9,7 @@ import torch
 
 from olsd_ros.checkpoint import CheckpointError, describes_weights, load_model, read_config
 from olsd_ros.config import resolve_device
-from olsd_ros.models_dir import carving_margin, stage_path
+from olsd_ros.models_dir import carving_margin, front_end_fill, stage_path
 from olsd_ros.refine.config import RefineConfig
 from olsd_ros.refine.model import RefineHead, observed
 
@@ -19,11 +19,16 @@ UPSTREAM_STAGES = ("vae", "structure", "latent", "segment")
 
 def upstream_checksums(model_dir: str | Path) -> dict[str, str]:
     """stage -> weights sha256 of the pipeline stages of `model_dir` a completion depends on, and
-    `carving_margin` -> its rule where the pipeline does not carve with the default "voxel" rule."""
+    `carving_margin` -> its rule where the pipeline does not carve with the default "voxel" rule, and
+    `front_end_fill` -> "true" where the front end's completion fills the decoded one (models_dir.front_end_fill)."""
     dirs = {s: stage_path(model_dir, s) for s in UPSTREAM_STAGES}
     out = {s: str(read_config(d)["weights"]["sha256"]) for s, d in dirs.items() if (d / "config.yaml").is_file()}
     margin = carving_margin(model_dir)
-    return out if margin == "voxel" else {**out, "carving_margin": margin}
+    if margin != "voxel":
+        out["carving_margin"] = margin
+    if front_end_fill(model_dir):
+        out["front_end_fill"] = "true"
+    return out
 
 
 def load_head(stage_dir: str | Path, spec: str | None = None) -> tuple[RefineHead, dict[str, str]]:

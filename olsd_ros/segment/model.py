@@ -79,14 +79,28 @@ class Segmenter:
             net.load_state_dict(state)
         return cls(net, config, scene.name, device)
 
-    @torch.inference_mode()
-    def label_hits(self, occupancy: np.ndarray) -> np.ndarray:
-        """uint8 [X, Y, Z] learning ids at the hits of occupancy bool [X, Y, Z] (the spec's grid), 0 elsewhere."""
+    def _occupancy(self, occupancy: np.ndarray) -> torch.Tensor:
+        """bool [1, X, Y, Z] on the device; DataFormatError unless occupancy is the spec's grid."""
         occupancy = np.asarray(occupancy)
         if occupancy.shape != self.config.grid:
             raise DataFormatError(f"occupancy: expected the {self.spec} grid {self.config.grid}, got "
                                   f"{occupancy.shape}")
-        occ = torch.from_numpy(np.ascontiguousarray(occupancy, dtype=bool))[None].to(self.device)
+        return torch.from_numpy(np.ascontiguousarray(occupancy, dtype=bool))[None].to(self.device)
+
+    @torch.inference_mode()
+    def label_and_complete(self, occupancy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(label_hits's labels, the network's own completion: uint8 [X, Y, Z] argmax over every class, empty
+        included) of occupancy bool [X, Y, Z], from one dense pass (for a front end trained to complete, the
+        LMSCNet-style baseline's network)."""
+        occ = self._occupancy(occupancy)
+        logits = self.net(occ).movedim(1, -1)[0]  # [X, Y, Z, C]
+        hits = torch.where(occ[0], logits[..., 1:].argmax(-1) + 1, 0).to(torch.uint8)
+        return hits.cpu().numpy(), logits.argmax(-1).to(torch.uint8).cpu().numpy()
+
+    @torch.inference_mode()
+    def label_hits(self, occupancy: np.ndarray) -> np.ndarray:
+        """uint8 [X, Y, Z] learning ids at the hits of occupancy bool [X, Y, Z] (the spec's grid), 0 elsewhere."""
+        occ = self._occupancy(occupancy)
         out = torch.zeros_like(occ, dtype=torch.uint8)
         out[occ] = (self.net.voxel_logits(occ, occ)[:, 1:].argmax(-1) + 1).to(torch.uint8)  # = hit_labels's
         return out[0].cpu().numpy()

@@ -1,0 +1,7 @@
+# A candidate, not shipped: next_lmsfe (the LMSCNet-style baseline's network as the segmentation front end, ../next_lmscnet)
+# with its completion filling the decoded one before the head (defaults.yaml: front_end_fill), and the head
+# continued on those inputs (refine_kitti_fill.yaml); the other stages are the shipped ones (model card).
+vae: ../vae
+structure: ../structure
+latent: ../latent
+segment: ../next_lmscnet
