@@ -2,6 +2,7 @@
 # at least the time the candidate models/kitti/next_lmsfe adds on top of that network, which it uses as its front
 # end: the head of refine_kitti_lmsfe.yaml, trained beside this run on the same pairs:
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide_more.yaml --init-from models/kitti/next_lmscnet
+#   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide_more.yaml --resume      # to continue
 # Data: data/synth_kitti_mix of refine_kitti_wide.yaml (train: residential 00-13 and real-like 30-35; val 28-29,
 # 44-45).
 stage: lmscnet
@@ -22,7 +23,7 @@ model:
   head_channels: 4                # features per voxel of the 3D head
   head_dilations: [1]             # one residual 3x3x3 conv per entry
 train:
-  steps: 2600                     # more than max_wall_s allows (about 1.2 s per step beside the head): the wall clock stops it
+  steps: 3000                     # 2600 until its stop at 3000 s (step 2148); raised with max_wall_s for the resume
   batch_size: 2
   lr: 0.00014                     # where the cosine of lmscnet_kitti_wide.yaml stood at its step 4200
   weight_decay: 0.01
@@ -34,4 +35,5 @@ train:
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
-  max_wall_s: 3000                # at least the head of refine_kitti_lmsfe.yaml (cache included)
+  max_wall_s: 4300                # at least the heads of refine_kitti_lmsfe.yaml and refine_kitti_fill.yaml (caches
+                                  # included); 3000 s (the first head) until step 2148, then `--resume`

@@ -93,8 +93,9 @@ class Segmenter:
         included) of occupancy bool [X, Y, Z], from one dense pass (for a front end trained to complete, the
         LMSCNet-style baseline's network)."""
         occ = self._occupancy(occupancy)
-        logits = self.net(occ).movedim(1, -1)[0]  # [X, Y, Z, C]
-        hits = torch.where(occ[0], logits[..., 1:].argmax(-1) + 1, 0).to(torch.uint8)
+        logits = self.net(occ).movedim(1, -1)[0]  # [X, Y, Z, C], contiguous (the head is channels-last)
+        hits = torch.zeros_like(occ[0], dtype=torch.uint8)
+        hits[occ[0]] = (logits[occ[0]][:, 1:].argmax(-1) + 1).to(torch.uint8)
         return hits.cpu().numpy(), logits.argmax(-1).to(torch.uint8).cpu().numpy()
 
     @torch.inference_mode()

@@ -5,3 +5,4 @@ vae: ../vae
 structure: ../structure
 latent: ../latent
 segment: ../next_lmscnet
+lmscnet: ../next_lmscnet_more  # the baseline this candidate is compared with (lmscnet_kitti_wide_more.yaml), for olsd bench --models
