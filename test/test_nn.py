@@ -306,3 +306,25 @@ def test_patch_decoder_matrices_equal_its_convs(patch):
              for out in (fast, slow)]
     for g_fast, g_slow in zip(*grads, strict=True):
         assert torch.allclose(g_fast, g_slow, atol=1e-4)
+
+
+@pytest.mark.parametrize("dilation", [1, 2])
+@pytest.mark.parametrize("channels_last", [False, True])
+def test_conv3d_gives_the_reference_conv_for_either_memory_format(dilation, channels_last):
+    from olsd_ros.nn.conv3d import Conv3d
+
+    torch.manual_seed(0)
+    conv = Conv3d(4, 5, 3, padding=dilation, dilation=dilation)
+    x = torch.randn(1, 4, 16, 12, 8)
+    if channels_last:
+        x = x.contiguous(memory_format=torch.channels_last_3d)
+    x.requires_grad_()
+    out = conv(x)
+    ref = F.conv3d(x.detach(), conv.weight, conv.bias, padding=dilation, dilation=dilation)
+    torch.testing.assert_close(out, ref, atol=1e-5, rtol=1e-5)
+    assert out.is_contiguous(memory_format=torch.channels_last_3d) == channels_last  # the layout is kept
+    grad = torch.randn_like(out)
+    (out * grad).sum().backward()
+    x_ref = x.detach().clone().requires_grad_()
+    (F.conv3d(x_ref, conv.weight, conv.bias, padding=dilation, dilation=dilation) * grad).sum().backward()
+    torch.testing.assert_close(x.grad, x_ref.grad, atol=1e-5, rtol=1e-5)

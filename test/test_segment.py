@@ -130,6 +130,13 @@ def test_label_hits_labels_exactly_the_hits_with_a_class():
     t = torch.from_numpy(occ)[None]
     with torch.no_grad():  # the hits-only classifier gives the dense network's labels
         np.testing.assert_array_equal(labels, hit_labels(net(t), t)[0].numpy())
+    np.testing.assert_array_equal(segmenter.label_and_complete(occ)[0], labels)
+    with torch.no_grad():
+        net.head.classifier.bias[0] = 0.0  # now the empty class competes: the dense completion
+        hits, completion = segmenter.label_and_complete(occ)
+        np.testing.assert_array_equal(completion, net(t).argmax(1)[0].numpy())  # the network's own completion
+    np.testing.assert_array_equal(hits, segmenter.label_hits(occ))
+    assert len(np.unique(completion)) > 2
     assert segmenter.num_classes == KITTI.num_classes and segmenter.spec == "kitti"
     with pytest.raises(DataFormatError, match=r"expected the kitti grid \(256, 256, 32\)"):
         segmenter.label_hits(occ[:128])

@@ -174,6 +174,10 @@ class LMSCNet(nn.Module):
                              f"{self.factor}, got {tuple(occupancy.shape)}")
         return occupancy.float().permute(0, 3, 1, 2)
 
+    def voxel_features(self, occupancy: torch.Tensor) -> torch.Tensor:
+        """[B, X, Y, Z, F]: the per-voxel features `head.classifier` reads (forward = their logits)."""
+        return self.head.voxel_features(self.unet(self._bev(occupancy)))
+
     def voxel_logits(self, occupancy: torch.Tensor, voxels: torch.Tensor) -> torch.Tensor:
         """Class logits [M, C] of the voxels where bool voxels [B, X, Y, Z] is True only (row-major order): the
         same values as forward's there, without the dense [B, C, X, Y, Z] nor the last 3D conv over every voxel."""

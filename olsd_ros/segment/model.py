@@ -19,6 +19,7 @@ from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 
 STAGE = "segment"
+COMPLETION_SLAB = 16  # x-slices per chunk of label_and_complete (16 x 256 x 32 voxels x 20 logits: 10 MB)
 
 
 def scored_hits(occupancy: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -92,11 +93,14 @@ class Segmenter:
         """(label_hits's labels, the network's own completion: uint8 [X, Y, Z] argmax over every class, empty
         included) of occupancy bool [X, Y, Z], from one dense pass (for a front end trained to complete, the
         LMSCNet-style baseline's network)."""
-        occ = self._occupancy(occupancy)
-        logits = self.net(occ).movedim(1, -1)[0]  # [X, Y, Z, C], contiguous (the head is channels-last)
-        hits = torch.zeros_like(occ[0], dtype=torch.uint8)
-        hits[occ[0]] = (logits[occ[0]][:, 1:].argmax(-1) + 1).to(torch.uint8)
-        return hits.cpu().numpy(), logits.argmax(-1).to(torch.uint8).cpu().numpy()
+        occ = self._occupancy(occupancy)[0]
+        features, classify = self.net.voxel_features(occ[None])[0], self.net.head.classifier  # [X, Y, Z, F]
+        hits = torch.zeros_like(occ, dtype=torch.uint8)
+        hits[occ] = (classify(features[occ])[:, 1:].argmax(-1) + 1).to(torch.uint8)
+        completion = torch.empty_like(hits)
+        for x in range(0, occ.shape[0], COMPLETION_SLAB):  # slabs of x: the logits of all voxels never coexist
+            completion[x:x + COMPLETION_SLAB] = classify(features[x:x + COMPLETION_SLAB]).argmax(-1)
+        return hits.cpu().numpy(), completion.cpu().numpy()
 
     @torch.inference_mode()
     def label_hits(self, occupancy: np.ndarray) -> np.ndarray:
