@@ -67,7 +67,8 @@ class Completion:
     per-voxel majority (None for one sample); split_grid: bool [32, 32, 16] stage 1's structure;
     visibility: uint8 [X, Y, Z] the scan's fine tri-state {UNKNOWN, FREE, OCCUPIED} that was applied (None:
     nothing observed); evidence: uint8 [X, Y, Z, 2] the decoder's confidence of the first sample
-    (GraphVAE.to_evidence; None unless asked for or read by the refinement head)."""
+    (GraphVAE.to_evidence; None unless asked for or read by the refinement head); filled: bool [X, Y, Z] the voxels
+    of the first sample that the front end's completion filled (front_end_fill; None without a fill)."""
 
     grid: np.ndarray
     observed: np.ndarray
@@ -77,6 +78,7 @@ class Completion:
     notes: list[str] = field(default_factory=list)
     visibility: np.ndarray | None = None
     evidence: np.ndarray | None = None
+    filled: np.ndarray | None = None
 
 
 class _Timer:
@@ -329,7 +331,7 @@ class CompletionPipeline:
             notes.append("empty scan: no point inside the scene volume, generated unconditionally")
             grids, _, split = self._run(None, None, opts, timer)
             return self._finish(grids, split, observed, timer, notes, t0)
-        front = None  # the front end's own completion, which fills the decoded one (front_end_fill)
+        front = filled = None  # the front end's own completion, which fills the decoded one (front_end_fill)
         if labels is None and segment and self.segmenter is not None:
             with timer("segment"):
                 if self.front_end_fill:
@@ -353,7 +355,8 @@ class CompletionPipeline:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)
                 if front is not None:
-                    grids = fill_unseen(grids, fine, front)
+                    unfilled, grids = grids, fill_unseen(grids, fine, front)
+                    filled = (grids[0] != unfilled[0]).cpu().numpy()
             if refine:
                 with timer("refine"):
                     grids = self.refiner.apply(grids, fine, decoded)
@@ -365,6 +368,7 @@ class CompletionPipeline:
         result = self._finish(grids, split, observed, timer, notes, t0)
         result.visibility = fine
         result.evidence = None if decoded is None else decoded[0].cpu().numpy()
+        result.filled = filled
         return result
 
     @torch.no_grad()

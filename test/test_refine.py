@@ -109,6 +109,10 @@ def test_keep_term_pulls_unscored_candidates_toward_the_completion():
     logits = head.voxel_logits(completion, visibility, unscored)
     expected = base + 0.5 * F.cross_entropy(logits, completion[unscored].long())
     assert torch.allclose(kept, expected, atol=1e-6) and kept > base
+    emptied = torch.where(completion > 0, 0, completion).to(torch.uint8)  # as if a fill had added every voxel
+    toward_empty = refine_loss(head, completion, visibility, target, keep_weight=0.5, keep=emptied)
+    expected = base + 0.5 * F.cross_entropy(logits, emptied[unscored].long())
+    assert torch.allclose(toward_empty, expected, atol=1e-6) and not torch.allclose(toward_empty, kept)
 
 
 def test_a_short_run_learns_a_systematic_correction():
@@ -247,6 +251,30 @@ def test_cache_without_evidence_is_refused_for_a_head_that_reads_it(tiny_models,
         assert z["evidence"].shape == (*z["completion"].shape, 2)
 
 
+def test_cache_of_a_filled_pipeline_keeps_the_fill_out_of_the_keep_target(tiny_models, tmp_path):
+    from olsd_ros.refine.dataset import RefinePairs
+    from olsd_ros.refine.pretrained import upstream_checksums
+
+    filled = tmp_path / "filled"
+    filled.mkdir()
+    (filled / "stages.yaml").write_text(
+        "".join(f"{s}: {tiny_models / s}\n" for s in ("vae", "structure", "latent", "segment")))
+    (filled / "defaults.yaml").write_text("front_end_fill: true\n")
+    cache = tmp_path / "cache"
+    build_refine_cache(filled, tiny_models.parent / "data", ["00"], cache, progress=False)
+    upstream = upstream_checksums(filled)
+    assert upstream["front_end_fill"] == "true" and yaml.safe_load((cache / "index.yaml").read_text())["upstream"] \
+        == upstream
+    with pytest.raises(RefineCacheError, match="other models"):  # the unfilled pipeline's head cannot use it
+        RefinePairs(cache, ["00"], upstream_checksums(tiny_models), augment=False)
+    pairs = RefinePairs(cache, ["00"], upstream, augment=False)
+    completion, _, _, keep = pairs[0]
+    with np.load(pairs.files[0]) as z:
+        mask = torch.from_numpy(z["filled"])
+    assert mask.any() and (completion[mask] > 0).all()
+    assert torch.equal(keep, torch.where(mask, 0, completion).to(torch.uint8))
+
+
 def test_threshold_sweep_scores_what_the_head_gives(tiny_models, capsys):
     """At the head's own threshold the sweep scores exactly head.refine; a lower threshold only adds occupied
     voxels, so its recall is never lower; the CLI prints one row per threshold after the input's."""
@@ -262,7 +290,8 @@ def test_threshold_sweep_scores_what_the_head_gives(tiny_models, capsys):
     confusion = SSCConfusion(head.num_classes)
     pairs = RefinePairs(cache, ["00", "01"], upstream, augment=False)
     for i in range(len(pairs)):  # not `for .. in pairs`: virtual indices wrap around and never end
-        completion, visibility, target = pairs[i]
+        completion, visibility, target, keep = pairs[i]
+        assert torch.equal(keep, completion)  # no front-end fill in this cache: the keep term keeps the input
         c, v = completion[None], visibility[None]
         confusion.add(observed(head.refine(c, v), c, v).numpy(), target[None].numpy())
     assert scores[head.threshold]["iou_completion"] == pytest.approx(confusion.scores()["iou_completion"])

@@ -6,7 +6,8 @@ Layout of a cache directory:
                             the model dir's default setting, geometry only), visibility uint8 [X, Y, Z] the
                             scan's fine tri-state, target uint8 [X, Y, Z] eval ids (255 = not scored), and
                             in a cache with evidence: evidence uint8 [X, Y, Z, 2] the decoder's confidence
-                            (Completion.evidence), which a refinement head with evidence reads
+                            (Completion.evidence), which a refinement head with evidence reads; in the cache
+                            of a pipeline with front_end_fill: filled bool [X, Y, Z] the voxels the fill added
     index.yaml              upstream: the sha256 of every stage the completions came from, spec, seed, evidence
 Frames already cached from the same upstream models are skipped, so a killed build resumes; a cache made from
 other models is refused (its completions are not what the pipeline now gives), and so is a cache without
@@ -87,6 +88,8 @@ def build_refine_cache(model_dir: str | Path, root: str | Path, sequences: list[
             arrays = {"completion": c.grid, "visibility": c.visibility, "target": target_grid(f, pipeline.spec)}
             if evidence:
                 arrays["evidence"] = c.evidence
+            if c.filled is not None:
+                arrays["filled"] = c.filled
             path = frame_file(cache, f.sequence, f.frame)
             with atomic_path(path) as tmp, open(tmp, "wb") as out:
                 np.savez_compressed(out, **arrays)

@@ -1,5 +1,7 @@
-"""(completion, visibility, target[, evidence]) items of a refinement cache (cache.py), as the refinement head
-trains.
+"""(completion, visibility, target, keep[, evidence]) items of a refinement cache (cache.py), as the refinement
+head trains. keep: the class the keep term pulls an unscored candidate toward, the completion's own, but empty where
+the front end's completion filled the voxel (a cache with `filled`): the fill may add geometry where it is scored,
+never where nothing is.
 
 Items are indexed by virtual index (olsd_ros.train.sampler); v seeds a random mirror in y and, with `crop`
 (cx, cy), a random crop in x, y (the head is fully convolutional: crops train it cheaper).
@@ -20,7 +22,7 @@ Item = tuple[torch.Tensor, ...]
 
 class RefinePairs(Dataset):
     """Cached frames of `sequences`; items uint8 [X, Y, Z] (or [cx, cy, Z] cropped) completion, visibility,
-    target, and with `evidence` the decoder's evidence uint8 [X, Y, Z, 2]."""
+    target, keep (module doc), and with `evidence` the decoder's evidence uint8 [X, Y, Z, 2]."""
 
     def __init__(self, cache: str | Path, sequences: list[str], upstream: dict[str, str], augment: bool = True,
                  seed: int = 0, crop: tuple[int, int] | None = None, evidence: bool = False) -> None:
@@ -38,10 +40,11 @@ class RefinePairs(Dataset):
         return len(self.files)
 
     def load(self, i: int) -> tuple[np.ndarray, ...]:
-        """completion, visibility, target (and evidence) of cached frame i."""
-        keys = ("completion", "visibility", "target", "evidence")[: 4 if self.evidence else 3]
+        """completion, visibility, target, keep (and evidence) of cached frame i."""
         with np.load(self.files[i]) as z:
-            return tuple(z[k] for k in keys)
+            completion, visibility, target = z["completion"], z["visibility"], z["target"]
+            keep = np.where(z["filled"], 0, completion).astype(np.uint8) if "filled" in z else completion
+            return (completion, visibility, target, keep, *((z["evidence"],) if self.evidence else ()))
 
     def __getitem__(self, v: int) -> Item:
         arrays = self.load(v % len(self.files))

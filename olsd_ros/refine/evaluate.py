@@ -29,7 +29,7 @@ def threshold_scores(head: RefineHead, upstream: dict[str, str], cache: str | Pa
     refined = {t: SSCConfusion(head.num_classes) for t in thresholds}
     given = SSCConfusion(head.num_classes)
     for i in tqdm(range(len(frames)), desc="refine eval", disable=not progress, dynamic_ncols=True):
-        completion, visibility, target, *evidence = (a[None].to(device) for a in frames[i])
+        completion, visibility, target, _, *evidence = (a[None].to(device) for a in frames[i])
         e = evidence[0] if evidence else None
         voxels, probs = head.candidate_probabilities(completion, visibility, e, mirror)
         truth = target.cpu().numpy()

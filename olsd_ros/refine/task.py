@@ -4,9 +4,9 @@ Data: the refinement cache (cache.py) of the pipeline in `data.model`, built (or
 of `root` / `val_root`. Loss: cross-entropy at the head's candidate voxels (near the completion's surfaces, not
 carved) whose target is scored, with LMSCNet's class weights 1 / ln(count + e) over those voxels of the
 training frames, plus `keep_weight` x the cross-entropy toward the completion's own class at the candidates whose
-target is not scored (refine_loss). Evaluation: the official completion IoU / mIoU of the refined grids
-with the observation applied (hits occupied, carved voxels empty) on whole validation scenes, and the same of
-the input completions (`input_*`) for comparison.
+target is not scored (refine_loss; empty where the front end's completion filled it: dataset.py). Evaluation:
+the official completion IoU / mIoU of the refined grids with the observation applied (hits occupied, carved
+voxels empty) on whole validation scenes, and the same of the input completions (`input_*`) for comparison.
 `unscored_added`: the share of the refined grids' occupied voxels that the head added where the target is not scored.
 Config `data`: model, root, train_sequences, val_sequences, cache, val_cache, optional val_root (default: root),
 augment, crop ([cx, cy], multiples of the U-Net's downsampling), keep_weight (default 0); `model`: RefineConfig
@@ -44,12 +44,14 @@ Batch = tuple[torch.Tensor, ...]
 
 def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.Tensor, target: torch.Tensor,
                 weights: torch.Tensor | None = None, keep_weight: float = 0.0,
-                evidence: torch.Tensor | None = None) -> torch.Tensor:
+                evidence: torch.Tensor | None = None, keep: torch.Tensor | None = None) -> torch.Tensor:
     """Weighted CE of the head's logits against target at its candidate voxels whose target is scored (uint8
     [B, X, Y, Z] each; evidence [B, X, Y, Z, 2] for a head that reads it), plus `keep_weight` x the mean CE
     against the completion's own class at the candidates whose target is not scored (the space no scan of the
     sequence saw: without it nothing holds the head there and it invents geometry, e.g. whole layers of `trunk`
-    above the scored heights)."""
+    above the scored heights). keep uint8 [B, X, Y, Z]: the class that term pulls toward (default: the
+    completion; dataset.py empties the voxels a front end's fill added)."""
+    keep = completion if keep is None else keep
     near = model.candidates(completion, visibility)
     scored = near & (target != IGNORE)
     kept = near & (target == IGNORE) & (completion != IGNORE) if keep_weight > 0 else torch.zeros_like(scored)
@@ -61,7 +63,7 @@ def refine_loss(model: RefineHead, completion: torch.Tensor, visibility: torch.T
     else:  # a crop without scored candidates (e.g. an empty corner of a yard): the weighted mean would be 0 / 0
         loss = logits.sum() * 0.0
     if bool(kept.any()):
-        loss = loss + keep_weight * F.cross_entropy(logits[~is_scored], completion[voxels][~is_scored].long())
+        loss = loss + keep_weight * F.cross_entropy(logits[~is_scored], keep[voxels][~is_scored].long())
     return loss
 
 
@@ -113,20 +115,20 @@ class RefineTask:
         return self.train_set, self.val_set
 
     def collate(self, items: list[Item]) -> Batch:
-        """-> completion, visibility, target uint8 [B, X, Y, Z] (and evidence [B, X, Y, Z, 2])."""
+        """-> completion, visibility, target, keep uint8 [B, X, Y, Z] (and evidence [B, X, Y, Z, 2])."""
         return tuple(torch.stack(t) for t in zip(*items, strict=True))  # type: ignore[return-value]
 
     def loss(self, model: nn.Module, batch: Batch, device: torch.device) -> tuple[torch.Tensor, dict[str, float]]:
-        completion, visibility, target, *evidence = (t.to(device) for t in batch)
+        completion, visibility, target, keep, *evidence = (t.to(device) for t in batch)
         loss = refine_loss(model, completion, visibility, target, self.weights.to(device), self.keep_weight,
-                           evidence[0] if evidence else None)
+                           evidence[0] if evidence else None, keep)
         return loss, {"ce": loss.item()}
 
     def evaluate(self, model: nn.Module, batches: Iterator[Batch], device: torch.device) -> dict[str, float]:
         """The official scores of the refined and of the input grids (observation applied) over the batches."""
         refined, given = SSCConfusion(self.spec.num_classes), SSCConfusion(self.spec.num_classes)
         added = occupied = 0
-        for completion, visibility, target, *evidence in batches:
+        for completion, visibility, target, _, *evidence in batches:
             c, v = completion.to(device), visibility.to(device)
             e = evidence[0].to(device) if evidence else None
             grid = observed(model.refine(c, v, e), c, v).cpu()
