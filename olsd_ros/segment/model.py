@@ -41,10 +41,14 @@ def hit_loss(logits: torch.Tensor, occupancy: torch.Tensor, target: torch.Tensor
     return (w * nll).sum() / w.sum().clamp_min(1e-6)
 
 
+def best_class(logits: torch.Tensor) -> torch.Tensor:
+    """uint8 [...]: the likeliest of classes 1..C-1 of logits [..., C] (a hit is never empty)."""
+    return (logits[..., 1:].argmax(-1) + 1).to(torch.uint8)
+
+
 def hit_labels(logits: torch.Tensor, occupancy: torch.Tensor) -> torch.Tensor:
     """uint8 [B, X, Y, Z]: the argmax of classes 1..C-1 of logits [B, C, X, Y, Z] at hits, 0 elsewhere."""
-    best = logits.movedim(1, -1)[..., 1:].argmax(-1) + 1
-    return torch.where(occupancy, best, 0).to(torch.uint8)
+    return torch.where(occupancy, best_class(logits.movedim(1, -1)), 0).to(torch.uint8)
 
 
 class Segmenter:
@@ -96,7 +100,7 @@ class Segmenter:
         occ = self._occupancy(occupancy)[0]
         features, classify = self.net.voxel_features(occ[None])[0], self.net.head.classifier  # [X, Y, Z, F]
         hits = torch.zeros_like(occ, dtype=torch.uint8)
-        hits[occ] = (classify(features[occ])[:, 1:].argmax(-1) + 1).to(torch.uint8)
+        hits[occ] = best_class(classify(features[occ]))
         completion = torch.empty_like(hits)
         for x in range(0, occ.shape[0], COMPLETION_SLAB):  # slabs of x: the logits of all voxels never coexist
             completion[x:x + COMPLETION_SLAB] = classify(features[x:x + COMPLETION_SLAB]).argmax(-1)
@@ -107,5 +111,5 @@ class Segmenter:
         """uint8 [X, Y, Z] learning ids at the hits of occupancy bool [X, Y, Z] (the spec's grid), 0 elsewhere."""
         occ = self._occupancy(occupancy)
         out = torch.zeros_like(occ, dtype=torch.uint8)
-        out[occ] = (self.net.voxel_logits(occ, occ)[:, 1:].argmax(-1) + 1).to(torch.uint8)  # = hit_labels's
+        out[occ] = best_class(self.net.voxel_logits(occ, occ))  # = hit_labels's
         return out[0].cpu().numpy()
