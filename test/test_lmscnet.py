@@ -109,6 +109,20 @@ def test_voxel_logits_equal_the_dense_logits_at_the_voxels(dilations):
     torch.testing.assert_close(sparse, dense, atol=1e-5, rtol=1e-5)
 
 
+def test_the_lift_is_the_1x1_conv_read_as_features_per_voxel():
+    """The head's lift (one matrix product in (z, feature) order) equals its 1x1 conv's output channel f * Z + z at
+    voxel z, feature f (the layout the shipped weights were trained in), and comes out channels-last."""
+    torch.manual_seed(2)
+    net = LMSCNet(height=6, num_classes=5, channels=(4, 8), groups=2, head_channels=3, head_dilations=(1,))
+    bev = torch.randn(2, 4, 8, 10)
+    with torch.no_grad():
+        lifted = net.head._lifted(bev)
+        conv = net.head.lift(bev).view(2, 3, 6, 8, 10)  # [B, F, Z, X, Y]
+    assert lifted.shape == (2, 3, 8, 10, 6)
+    assert lifted.is_contiguous(memory_format=torch.channels_last_3d)
+    torch.testing.assert_close(lifted, conv.permute(0, 1, 3, 4, 2), atol=1e-6, rtol=1e-5)
+
+
 def test_loss_skips_ignored_voxels_and_weights_classes():
     g = torch.Generator().manual_seed(0)
     logits = torch.randn(2, 4, 6, 6, 3, generator=g)

@@ -129,14 +129,18 @@ class HeightHead3d(nn.Module):
         self.classifier = nn.Linear(features, num_classes)
 
     def _lifted(self, bev: torch.Tensor) -> torch.Tensor:
-        """[B, F, X, Y, Z] (a permuted view of the 1x1 lift's output)."""
-        b, _, x, y = bev.shape
-        return self.lift(bev).view(b, self.features, self.height, x, y).permute(0, 1, 3, 4, 2)
+        """[B, F, X, Y, Z], channels-last (memory [B, X, Y, Z, F]): the 1x1 lift, whose output channel f * Z + z is
+        voxel z's feature f, as one matrix product with its rows reordered to (z, f), so no transpose of the
+        lifted volume is needed."""
+        b, c, x, y = bev.shape
+        weight = self.lift.weight.view(self.features, self.height, c).transpose(0, 1).reshape(-1, c)
+        bias = self.lift.bias.view(self.features, self.height).t().reshape(-1)
+        out = torch.addmm(bias, bev.permute(0, 2, 3, 1).reshape(-1, c), weight.t())  # [B * X * Y, Z * F]
+        return out.view(b, x, y, self.height, self.features).permute(0, 4, 1, 2, 3)
 
     def voxel_features(self, bev: torch.Tensor) -> torch.Tensor:
         """[B, X, Y, Z, F]: the per-voxel features the classifier reads."""
-        h = self.blocks(self._lifted(bev).contiguous(memory_format=torch.channels_last_3d))
-        return F.relu(h).movedim(1, -1)
+        return F.relu(self.blocks(self._lifted(bev))).movedim(1, -1)
 
     def forward(self, bev: torch.Tensor) -> torch.Tensor:
         return self.classifier(self.voxel_features(bev)).movedim(-1, 1)
@@ -149,7 +153,7 @@ class HeightHead3d(nn.Module):
         if len(self.blocks) == 0:
             return self.classifier(F.relu(h.movedim(1, -1)[voxels]))
         if len(self.blocks) > 1:
-            h = self.blocks[:-1](h.contiguous(memory_format=torch.channels_last_3d))
+            h = self.blocks[:-1](h)
         return self.classifier(F.relu(self.blocks[-1].at(h, voxels.reshape(-1).nonzero().squeeze(1))))
 
 
