@@ -19,6 +19,7 @@ from olsd_ros.data.sequence import write_sequence_meta
 from olsd_ros.eval.predictors import LMSCNetPredictor
 from olsd_ros.grid.voxelize import occupancy
 from olsd_ros.lmscnet import LMSCNet, predict_labels, ssc_loss
+from olsd_ros.lmscnet import model as lmscnet_model
 from olsd_ros.lmscnet.dataset import ScanCompletionDataset
 from olsd_ros.lmscnet.task import LMSCNetTask
 from olsd_ros.spec import KITTI
@@ -107,6 +108,19 @@ def test_voxel_logits_equal_the_dense_logits_at_the_voxels(dilations):
         sparse = net.voxel_logits(occ, voxels)
     assert sparse.shape == (int(voxels.sum()), 5)
     torch.testing.assert_close(sparse, dense, atol=1e-5, rtol=1e-5)
+
+
+def test_dense_labels_in_slabs_are_the_argmax_of_forward(monkeypatch):
+    """LMSCNet.labels (the classifier a few x-slices at a time, the last slab partial) is forward's argmax."""
+    torch.manual_seed(3)
+    net = LMSCNet(height=8, num_classes=5, channels=(4, 8), groups=2, head_channels=3, head_dilations=(1,))
+    occ = torch.rand(2, 16, 12, 8) < 0.3
+    monkeypatch.setattr(lmscnet_model, "LABEL_SLAB", 3)
+    with torch.no_grad():
+        labels = net.labels(occ)
+        expected = predict_labels(net(occ))
+    assert len(torch.unique(expected)) > 1
+    assert labels.dtype == torch.uint8 and torch.equal(labels, expected)
 
 
 def test_the_lift_is_the_1x1_conv_read_as_features_per_voxel():

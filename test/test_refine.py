@@ -16,6 +16,7 @@ from olsd_ros.checkpoint import CheckpointError
 from olsd_ros.grid.carving import FREE, OCCUPIED, UNKNOWN
 from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
+from olsd_ros.refine import model as refine_model
 from olsd_ros.refine.cache import RefineCacheError, build_refine_cache
 from olsd_ros.refine.model import RefineHead, observed
 from olsd_ros.refine.task import refine_loss
@@ -316,6 +317,27 @@ def test_mirrored_probabilities_are_mirror_equivariant():
     other = head.decide(c, v, *head.candidate_probabilities(c, v, mirror=True), 0.5)
     assert torch.equal(other, one.flip(2))
     assert not torch.equal(head.decide(c, v, *head.candidate_probabilities(c, v), 0.5), plain.flip(2))
+
+
+@pytest.mark.parametrize(("mirror", "evidence"), [(False, 0), (True, 0), (True, 2)])
+def test_refine_in_chunks_decides_as_one_pass(monkeypatch, mirror, evidence):
+    """refine classifies its candidates a chunk at a time; its output is decide's on the probabilities of all
+    candidates at once, with a chunk far smaller than their count (a last, partial chunk included)."""
+    torch.manual_seed(2)
+    head = RefineHead(8, 20, channels=(4, 8), groups=4, prior=0.5, evidence=evidence, mirror=mirror)
+    with torch.no_grad():
+        for p in head.parameters():
+            p.add_(0.3 * torch.randn_like(p))  # away from the untrained head, which keeps its input
+    completion, visibility = random_inputs(5)
+    ev = torch.randint(0, 256, (*SHAPE, 2), generator=torch.Generator().manual_seed(6)).to(torch.uint8)
+    ev = ev if evidence else None
+    whole = head.decide(completion, visibility, *head.candidate_probabilities(completion, visibility, ev, mirror))
+    voxels = head.candidates(completion, visibility)
+    assert int(voxels.sum()) > 10 * 37 and int(voxels.sum()) % 37
+    monkeypatch.setattr(refine_model, "ROW_CHUNK", 37)
+    chunked = head.refine(completion, visibility, ev)
+    assert torch.equal(chunked, whole)
+    assert not torch.equal(chunked[voxels], completion[voxels])  # the head changed something
 
 
 def test_mirrored_logits_are_those_of_the_mirror_image():

@@ -24,7 +24,7 @@ from olsd_ros.grid import voxelize as vz
 from olsd_ros.grid.clean import clean_points
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.model import STAGE as LMSCNET_STAGE
-from olsd_ros.lmscnet.model import LMSCNet, predict_labels
+from olsd_ros.lmscnet.model import LMSCNet
 from olsd_ros.models_dir import stage_dir
 from olsd_ros.options import SamplingOptions
 from olsd_ros.spec import SceneSpec, get_spec
@@ -126,7 +126,7 @@ class LMSCNetPredictor:
         t0 = time.perf_counter()
         occupancy = torch.from_numpy(self.occupancy(xyz))[None].to(self.device)
         t1 = time.perf_counter()
-        grid = predict_labels(self.net(occupancy))[0].cpu().numpy()
+        grid = self.net.labels(occupancy)[0].cpu().numpy()
         t2 = time.perf_counter()
         timings = {"voxelize": (t1 - t0) * 1e3, "network": (t2 - t1) * 1e3, "total": (t2 - t0) * 1e3}
         return Prediction(grid, timings, [])

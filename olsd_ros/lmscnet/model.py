@@ -18,6 +18,7 @@ from torch import nn
 from olsd_ros.nn.conv3d import Conv3d
 
 STAGE = "lmscnet"
+LABEL_SLAB = 16  # x-slices per chunk of dense_labels (16 x 256 x 32 voxels x 20 logits: 10 MB)
 
 
 def group_norm(channels: int, groups: int) -> nn.GroupNorm:
@@ -89,7 +90,7 @@ class ResConv3d(nn.Module):
         self.conv = Conv3d(channels, channels, 3, padding=dilation, dilation=dilation)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return x + self.conv(F.relu(x))
+        return self.conv(F.relu(x)).add_(x)
 
     def at(self, x: torch.Tensor, rows: torch.Tensor) -> torch.Tensor:
         """forward's output [M, F] at `rows` int64 [M] (flat indices into [B, X, Y, Z]) only: each row's 3x3x3
@@ -186,6 +187,19 @@ class LMSCNet(nn.Module):
         """Class logits [M, C] of the voxels where bool voxels [B, X, Y, Z] is True only (row-major order): the
         same values as forward's there, without the dense [B, C, X, Y, Z] nor the last 3D conv over every voxel."""
         return self.head.voxel_logits(self.unet(self._bev(occupancy)), voxels)
+
+    def labels(self, occupancy: torch.Tensor) -> torch.Tensor:
+        """uint8 [B, X, Y, Z]: forward's argmax class (predict_labels of forward), without the dense logits."""
+        return dense_labels(self.head.classifier, self.voxel_features(occupancy))
+
+
+def dense_labels(classifier: nn.Linear, features: torch.Tensor) -> torch.Tensor:
+    """uint8 [B, X, Y, Z]: the argmax class of classifier(features) for features float [B, X, Y, Z, F], LABEL_SLAB
+    x-slices at a time (the logits of all voxels, 168 MB on the kitti grid, never coexist)."""
+    out = torch.empty(features.shape[:4], dtype=torch.uint8, device=features.device)
+    for x in range(0, features.shape[1], LABEL_SLAB):
+        out[:, x:x + LABEL_SLAB] = classifier(features[:, x:x + LABEL_SLAB]).argmax(-1)
+    return out
 
 
 def ssc_loss(logits: torch.Tensor, target: torch.Tensor, weights: torch.Tensor | None = None,

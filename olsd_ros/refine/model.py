@@ -33,6 +33,7 @@ from olsd_ros.taxonomy import IGNORE
 
 VISIBILITY_STATES = 3
 EVIDENCE_HIDDEN = 16
+ROW_CHUNK = 32768  # candidate voxels refine classifies at a time: [32768, C] logits stay in the cache (3x faster)
 GROWN_FROM_LEVELS = 3  # the U-Net depth of the heads a deeper one may be grown from (optional_keys)
 
 
@@ -118,8 +119,14 @@ class RefineHead(nn.Module):
         self.check(completion, visibility, evidence)
         ids = self.classes(completion)
         rows = voxels.reshape(-1).nonzero().squeeze(1)
+        return self.row_logits(self.lifted(ids, visibility, evidence, mirrored), ids, rows, evidence)
+
+    def row_logits(self, lifted: torch.Tensor, ids: torch.Tensor, rows: torch.Tensor,
+                   evidence: torch.Tensor | None = None) -> torch.Tensor:
+        """Class logits [M, C] of the voxels at flat indices `rows` int64 [M], from `lifted`'s features (float
+        [B * X * Y * Z, head_channels]), the input classes `ids` int32 [B, X, Y, Z] and the evidence."""
         prior = (self.class_prior.weight + self.classifier.bias).index_select(0, ids.reshape(-1)[rows])
-        features = F.relu(self.lifted(ids, visibility, evidence, mirrored).index_select(0, rows))
+        features = F.relu(lifted.index_select(0, rows))
         logits = torch.addmm(prior, features, self.classifier.weight.t())
         if self.evidence:
             local = _probabilities(evidence.reshape(-1, self.evidence).index_select(0, rows))
@@ -143,10 +150,8 @@ class RefineHead(nn.Module):
         """uint8 [B, X, Y, Z]: at the candidate voxels, occupied where the classes other than empty have more
         than `threshold` (default: the head's) of the probability, with the likeliest of them; the completion
         elsewhere (carved voxels empty)."""
-        threshold = self.threshold if threshold is None else threshold
         out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
-        occupied = probs[:, 0] < 1.0 - threshold
-        out[voxels] = torch.where(occupied, probs[:, 1:].argmax(1) + 1, 0).to(torch.uint8)
+        out[voxels] = decision(probs, self.threshold if threshold is None else threshold)
         return out
 
     @torch.no_grad()
@@ -155,9 +160,24 @@ class RefineHead(nn.Module):
         """uint8 [B, X, Y, Z]: `decide` at the head's threshold, on the mirror-averaged probabilities if
         `mirror`. At threshold 0.5 this recalls more than the argmax over all classes (where empty competes with
         each class alone): +0.8 IoU on the validation frames of the first kitti head; `olsd refine eval` scores a
-        range of thresholds."""
-        voxels, probs = self.candidate_probabilities(completion, visibility, evidence, self.mirror)
-        return self.decide(completion, visibility, voxels, probs)
+        range of thresholds. The candidates are classified ROW_CHUNK at a time, so that their logits stay in the
+        CPU's cache (the same values as one pass)."""
+        self.check(completion, visibility, evidence)
+        ids = self.classes(completion)
+        views = [self.lifted(ids, visibility, evidence, mirrored) for mirrored in (False, True)[:1 + self.mirror]]
+        rows = self.candidates(completion, visibility).reshape(-1).nonzero().squeeze(1)
+        out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
+        flat = out.view(-1)
+        for chunk in rows.split(ROW_CHUNK):
+            probs = sum(self.row_logits(v, ids, chunk, evidence).softmax(1) for v in views) / len(views)
+            flat[chunk] = decision(probs, self.threshold)
+        return out
+
+
+def decision(probs: torch.Tensor, threshold: float) -> torch.Tensor:
+    """uint8 [M]: for class probabilities float [M, C], the likeliest class other than empty where those classes
+    hold more than `threshold` of the probability, else 0 (empty)."""
+    return torch.where(probs[:, 0] < 1.0 - threshold, probs[:, 1:].argmax(1) + 1, 0).to(torch.uint8)
 
 
 def _probabilities(evidence: torch.Tensor) -> torch.Tensor:

@@ -14,12 +14,11 @@ from olsd_ros.config import ConfigError, resolve_device
 from olsd_ros.errors import DataFormatError
 from olsd_ros.lmscnet.config import LMSCNetConfig
 from olsd_ros.lmscnet.model import STAGE as LMSCNET_STAGE
-from olsd_ros.lmscnet.model import LMSCNet
+from olsd_ros.lmscnet.model import LMSCNet, dense_labels
 from olsd_ros.spec import get_spec
 from olsd_ros.taxonomy import IGNORE
 
 STAGE = "segment"
-COMPLETION_SLAB = 16  # x-slices per chunk of label_and_complete (16 x 256 x 32 voxels x 20 logits: 10 MB)
 
 
 def scored_hits(occupancy: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -97,14 +96,11 @@ class Segmenter:
         """(label_hits's labels, the network's own completion: uint8 [X, Y, Z] argmax over every class, empty
         included) of occupancy bool [X, Y, Z], from one dense pass (for a front end trained to complete, the
         LMSCNet-style baseline's network)."""
-        occ = self._occupancy(occupancy)[0]
-        features, classify = self.net.voxel_features(occ[None])[0], self.net.head.classifier  # [X, Y, Z, F]
+        occ = self._occupancy(occupancy)
+        features, classify = self.net.voxel_features(occ), self.net.head.classifier  # [1, X, Y, Z, F]
         hits = torch.zeros_like(occ, dtype=torch.uint8)
         hits[occ] = best_class(classify(features[occ]))
-        completion = torch.empty_like(hits)
-        for x in range(0, occ.shape[0], COMPLETION_SLAB):  # slabs of x: the logits of all voxels never coexist
-            completion[x:x + COMPLETION_SLAB] = classify(features[x:x + COMPLETION_SLAB]).argmax(-1)
-        return hits.cpu().numpy(), completion.cpu().numpy()
+        return hits[0].cpu().numpy(), dense_labels(classify, features)[0].cpu().numpy()
 
     @torch.inference_mode()
     def label_hits(self, occupancy: np.ndarray) -> np.ndarray:
