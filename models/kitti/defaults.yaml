@@ -10,3 +10,8 @@ latent_steps: 1
 # (olsd_ros/configs/bench_generation_select.yaml).
 generation_structure_steps: 100
 generation_latent_steps: 100
+# Before the refinement head, the voxels the decoded completion leaves empty and the scan did not carve take the
+# class the front end's own completion gives them (segment/ is the LMSCNet-style baseline's network, read densely);
+# the head was trained on such inputs (refine_kitti_fill.yaml, then refine_kitti_fill_keep.yaml) and decides which
+# to keep.
+front_end_fill: true

@@ -1,7 +1,7 @@
-# The LMSCNet-style baseline continued (from models/kitti/next_lmscnet, step 4200 of lmscnet_kitti_wide.yaml) for
+# The LMSCNet-style baseline continued (from models/kitti/segment since the fourteenth stop (next_lmscnet then), step 4200 of lmscnet_kitti_wide.yaml) for
 # at least the time the candidate models/kitti/next_lmsfe adds on top of that network, which it uses as its front
 # end: the head of refine_kitti_lmsfe.yaml, trained beside this run on the same pairs:
-#   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide_more.yaml --init-from models/kitti/next_lmscnet
+#   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide_more.yaml --init-from models/kitti/segment   # next_lmscnet then
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide_more.yaml --resume      # to continue
 # Data: data/synth_kitti_mix of refine_kitti_wide.yaml (train: residential 00-13 and real-like 30-35; val 28-29,
 # 44-45).

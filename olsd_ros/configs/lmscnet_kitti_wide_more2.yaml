@@ -1,6 +1,6 @@
 # The LMSCNet-style baseline continued once more (from models/kitti/next_lmscnet_more, the 3000 steps of
 # lmscnet_kitti_wide_more.yaml) so that its wall clock covers the candidate models/kitti/next_fill_keep's: that
-# candidate's front end is models/kitti/next_lmscnet (this network at step 4200 of lmscnet_kitti_wide.yaml) and its
+# candidate's front end is models/kitti/segment (next_lmscnet then: this network at step 4200 of lmscnet_kitti_wide.yaml) and its
 # heads took 3457 s (refine_kitti_fill.yaml) + 917 s (refine_kitti_fill_keep.yaml) + about 1000 s of caches on top,
 # against this network's 4208 s of lmscnet_kitti_wide_more.yaml; this run adds 1300 s.
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_kitti_wide_more2.yaml --init-from models/kitti/next_lmscnet_more

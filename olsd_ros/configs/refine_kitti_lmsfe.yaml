@@ -1,5 +1,5 @@
 # The shipped head continued on the completions of the pipeline whose front end is the LMSCNet-style baseline's
-# network itself (models/kitti/next_lmsfe: segment/ names ../next_lmscnet, read at the scan's hits; the other stages
+# network itself (models/kitti/next_lmsfe: segment/ names ../segment, next_lmscnet then, read at the scan's hits; the other stages
 # shipped). Trained to complete rather than to label hits, that network labels the real sample's poles far better
 # (geometry only, no head: pole 1.3 -> 10.4 IoU, mIoU 8.4 -> 9.2, K = 9):
 #   olsd train refine --config olsd_ros/configs/refine_kitti_lmsfe.yaml --init-from models/kitti/refine

@@ -2,4 +2,4 @@
 # completions (tenth stop); the other stages are the shipped ones of models/kitti (model card).
 vae: ../vae
 structure: ../structure
-segment: ../segment
+segment: ../../ring32/segment  # the front end shipped until the fourteenth stop (moved there)

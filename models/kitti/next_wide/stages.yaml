@@ -3,4 +3,4 @@
 vae: ../next_vae
 structure: ../structure
 latent: ../latent
-segment: ../segment
+segment: ../../ring32/segment  # the front end shipped until the fourteenth stop (moved there)

@@ -17,43 +17,44 @@ model:
   head_channels: 4
   reach: 2
   prior: 4.0
-  threshold: 0.45  # chosen after training on the validation cache (28-29, 44-45) by IoU + mIoU; trained at 0.5 (model card)
+  threshold: 0.5  # chosen after training on the validation cache (28-29, 44-45) by IoU + mIoU; trained at 0.5
   evidence: 0
   mirror: false
   upstream:
     vae: 72da38276dceb25045dacfc1a5145c523f18a415b24489992248f0e93858ab05
     structure: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
     latent: a91d98d76bea6ce75338eb61a501e6bd8d54ba2ce4c0b489625e8803c9d294ad
-    segment: 1c13b34ae601c30905d78491be9f378c9b2d176c38641f0fe6d535a5408a6648
+    segment: 1c8e7d6d6d31b4e0009e0fc63528f6edb4f53ba6493fe97d97d41ef13671f6d3
+    front_end_fill: 'true'
   class_weights:
-  - 0.06002
-  - 0.07476
-  - 0.11326
+  - 0.05952
+  - 0.07418
+  - 0.11296
   - 1.0
-  - 0.10025
+  - 0.09994
   - 1.0
-  - 0.10016
-  - 0.11629
+  - 0.10001
+  - 0.11618
   - 1.0
-  - 0.06864
-  - 0.07599
-  - 0.06942
-  - 0.09949
-  - 0.07345
-  - 0.08459
-  - 0.0676
-  - 0.08194
-  - 0.07041
-  - 0.09169
-  - 0.11562
+  - 0.06863
+  - 0.07598
+  - 0.06939
+  - 0.09941
+  - 0.07323
+  - 0.08455
+  - 0.06722
+  - 0.08174
+  - 0.07037
+  - 0.09135
+  - 0.11505
 provenance:
-  steps: 3000
-  seed: 28
-  wall_time_s: 1420.5
+  steps: 1500
+  seed: 36
+  wall_time_s: 917.4
   world_size: 1
   device: cpu
   data:
-    model: runs/kitti_next
+    model: models/kitti/next_fill
     root: data/synth_kitti_mix
     train_sequences:
     - '00'
@@ -81,15 +82,15 @@ provenance:
     - '29'
     - '44'
     - '45'
-    cache: runs/refine_cache_kitti_decoder
-    val_cache: runs/refine_cache_kitti_decoder
+    cache: runs/refine_cache_kitti_fill_keep
+    val_cache: runs/refine_cache_kitti_fill_keep
     augment: true
     keep_weight: 0.05
     crop:
     - 128
     - 128
   train:
-    steps: 3000
+    steps: 1500
     batch_size: 2
     lr: 0.0005
     weight_decay: 0.01
@@ -104,16 +105,17 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 10
-  git_revision: 08de189abf3d1e87339573162d9eb2c828af94ca
+    max_wall_s: null
+  git_revision: c1ae6ba5b4feb2940ece9c502f00ff60206f1bee
   torch: 2.13.0+cpu
-  date: '2026-12-19T22:42:08Z'
+  date: '2026-12-22T04:17:58Z'
   init_from:
-    dir: models/kitti/refine
-    sha256: 10b86b8a3a9cf1a35aba0fa21c3eba451b229783952b6721a082b930e45326d3
-    steps: 4000
-    wall_time_s: 1634.7
+    dir: models/kitti/next_lmsfe/refine
+    sha256: 1725cca71728798bc623a01ef3e668da55c2596916a8ae515426ad232fc6e777
+    steps: 3000
+    wall_time_s: 1504.1
     data:
-      model: models/kitti
+      model: models/kitti/next_lmsfe
       root: data/synth_kitti_mix
       train_sequences:
       - '00'
@@ -130,41 +132,19 @@ provenance:
       - '11'
       - '12'
       - '13'
-      - '14'
-      - '15'
-      - '16'
-      - '17'
-      - '18'
-      - '19'
-      - '20'
-      - '21'
-      - '22'
-      - '23'
-      - '24'
-      - '25'
-      - '26'
-      - '27'
       - '30'
       - '31'
       - '32'
       - '33'
       - '34'
       - '35'
-      - '36'
-      - '37'
-      - '38'
-      - '39'
-      - '40'
-      - '41'
-      - '42'
-      - '43'
       val_sequences:
       - '28'
       - '29'
       - '44'
       - '45'
-      cache: runs/refine_cache_kitti_evidence
-      val_cache: runs/refine_cache_kitti_evidence
+      cache: runs/refine_cache_kitti_lmsfe
+      val_cache: runs/refine_cache_kitti_lmsfe
       augment: true
       keep_weight: 0.05
       crop:
@@ -172,11 +152,11 @@ provenance:
       - 128
     init_from:
       dir: models/kitti/refine
-      sha256: cb1c92c786a8528d5b29794ada5b893d19d6b6d831aa4113ba5a6ac7171b242e
-      steps: 4000
-      wall_time_s: 2263.6
+      sha256: e8046dde4d656224930946b0f412bc1e9b299f7723bfc413f861d65f996b9476
+      steps: 3000
+      wall_time_s: 1420.5
       data:
-        model: models/kitti
+        model: runs/kitti_next
         root: data/synth_kitti_mix
         train_sequences:
         - '00'
@@ -193,41 +173,19 @@ provenance:
         - '11'
         - '12'
         - '13'
-        - '14'
-        - '15'
-        - '16'
-        - '17'
-        - '18'
-        - '19'
-        - '20'
-        - '21'
-        - '22'
-        - '23'
-        - '24'
-        - '25'
-        - '26'
-        - '27'
         - '30'
         - '31'
         - '32'
         - '33'
         - '34'
         - '35'
-        - '36'
-        - '37'
-        - '38'
-        - '39'
-        - '40'
-        - '41'
-        - '42'
-        - '43'
         val_sequences:
         - '28'
         - '29'
         - '44'
         - '45'
-        cache: runs/refine_cache_kitti_evidence
-        val_cache: runs/refine_cache_kitti_evidence
+        cache: runs/refine_cache_kitti_decoder
+        val_cache: runs/refine_cache_kitti_decoder
         augment: true
         keep_weight: 0.05
         crop:
@@ -235,9 +193,9 @@ provenance:
         - 128
       init_from:
         dir: models/kitti/refine
-        sha256: ef95592fb939438cf301815b4bcab98295f0527af537983e80ed1d8d52e5b394
+        sha256: 10b86b8a3a9cf1a35aba0fa21c3eba451b229783952b6721a082b930e45326d3
         steps: 4000
-        wall_time_s: 1635.6
+        wall_time_s: 1634.7
         data:
           model: models/kitti
           root: data/synth_kitti_mix
@@ -298,9 +256,9 @@ provenance:
           - 128
         init_from:
           dir: models/kitti/refine
-          sha256: 5c54374c12ffc55ece0c22dba3a5d4d374fbfee4da0cef50733643ebb52ef52f
+          sha256: cb1c92c786a8528d5b29794ada5b893d19d6b6d831aa4113ba5a6ac7171b242e
           steps: 4000
-          wall_time_s: 2141.1
+          wall_time_s: 2263.6
           data:
             model: models/kitti
             root: data/synth_kitti_mix
@@ -361,9 +319,9 @@ provenance:
             - 128
           init_from:
             dir: models/kitti/refine
-            sha256: 420edd8b28bdc404c059eb0e666a4c33aceb4b5064a18779c296c0fbce80b6d2
-            steps: 3000
-            wall_time_s: 1788.1
+            sha256: ef95592fb939438cf301815b4bcab98295f0527af537983e80ed1d8d52e5b394
+            steps: 4000
+            wall_time_s: 1635.6
             data:
               model: models/kitti
               root: data/synth_kitti_mix
@@ -424,9 +382,9 @@ provenance:
               - 128
             init_from:
               dir: models/kitti/refine
-              sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
-              steps: 6000
-              wall_time_s: 2836.9
+              sha256: 5c54374c12ffc55ece0c22dba3a5d4d374fbfee4da0cef50733643ebb52ef52f
+              steps: 4000
+              wall_time_s: 2141.1
               data:
                 model: models/kitti
                 root: data/synth_kitti_mix
@@ -478,8 +436,8 @@ provenance:
                 - '29'
                 - '44'
                 - '45'
-                cache: runs/refine_cache_kitti_mix
-                val_cache: runs/refine_cache_kitti_mix
+                cache: runs/refine_cache_kitti_evidence
+                val_cache: runs/refine_cache_kitti_evidence
                 augment: true
                 keep_weight: 0.05
                 crop:
@@ -487,13 +445,41 @@ provenance:
                 - 128
               init_from:
                 dir: models/kitti/refine
-                sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
-                steps: 2000
-                wall_time_s: 900.2
+                sha256: 420edd8b28bdc404c059eb0e666a4c33aceb4b5064a18779c296c0fbce80b6d2
+                steps: 3000
+                wall_time_s: 1788.1
                 data:
                   model: models/kitti
-                  root: data/synth_kitti_hdl64e_more
+                  root: data/synth_kitti_mix
                   train_sequences:
+                  - '00'
+                  - '01'
+                  - '02'
+                  - '03'
+                  - '04'
+                  - '05'
+                  - '06'
+                  - '07'
+                  - 08
+                  - 09
+                  - '10'
+                  - '11'
+                  - '12'
+                  - '13'
+                  - '14'
+                  - '15'
+                  - '16'
+                  - '17'
+                  - '18'
+                  - '19'
+                  - '20'
+                  - '21'
+                  - '22'
+                  - '23'
+                  - '24'
+                  - '25'
+                  - '26'
+                  - '27'
                   - '30'
                   - '31'
                   - '32'
@@ -509,24 +495,54 @@ provenance:
                   - '42'
                   - '43'
                   val_sequences:
+                  - '28'
+                  - '29'
                   - '44'
                   - '45'
-                  cache: runs/refine_cache_kitti_hdl64e_more
-                  val_cache: runs/refine_cache_kitti_hdl64e_more
+                  cache: runs/refine_cache_kitti_evidence
+                  val_cache: runs/refine_cache_kitti_evidence
                   augment: true
                   keep_weight: 0.05
                   crop:
                   - 128
                   - 128
                 init_from:
-                  dir: runs/refine_kitti_keep_shipped
-                  sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
-                  steps: 3000
-                  wall_time_s: 1459.5
+                  dir: models/kitti/refine
+                  sha256: 65b1a3b481ba4f30cb4d7cbffac5d571bfb2ac620910c3b46ca05a1ad6a48718
+                  steps: 6000
+                  wall_time_s: 2836.9
                   data:
                     model: models/kitti
-                    root: data/synth_kitti_more
+                    root: data/synth_kitti_mix
                     train_sequences:
+                    - '00'
+                    - '01'
+                    - '02'
+                    - '03'
+                    - '04'
+                    - '05'
+                    - '06'
+                    - '07'
+                    - 08
+                    - 09
+                    - '10'
+                    - '11'
+                    - '12'
+                    - '13'
+                    - '14'
+                    - '15'
+                    - '16'
+                    - '17'
+                    - '18'
+                    - '19'
+                    - '20'
+                    - '21'
+                    - '22'
+                    - '23'
+                    - '24'
+                    - '25'
+                    - '26'
+                    - '27'
                     - '30'
                     - '31'
                     - '32'
@@ -541,25 +557,13 @@ provenance:
                     - '41'
                     - '42'
                     - '43'
+                    val_sequences:
+                    - '28'
+                    - '29'
                     - '44'
                     - '45'
-                    - '46'
-                    - '47'
-                    - '48'
-                    - '49'
-                    - '50'
-                    - '51'
-                    - '52'
-                    - '53'
-                    - '54'
-                    - '55'
-                    - '56'
-                    - '57'
-                    val_sequences:
-                    - '58'
-                    - '59'
-                    cache: runs/refine_cache_kitti_more
-                    val_cache: runs/refine_cache_kitti_more
+                    cache: runs/refine_cache_kitti_mix
+                    val_cache: runs/refine_cache_kitti_mix
                     augment: true
                     keep_weight: 0.05
                     crop:
@@ -567,12 +571,12 @@ provenance:
                     - 128
                   init_from:
                     dir: models/kitti/refine
-                    sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
-                    steps: 6000
-                    wall_time_s: 2534.7
+                    sha256: 6cd88c2706a306d63f5af167ed0be7c69358d1174e882497be925b66eccaf706
+                    steps: 2000
+                    wall_time_s: 900.2
                     data:
                       model: models/kitti
-                      root: data/synth_kitti_more
+                      root: data/synth_kitti_hdl64e_more
                       train_sequences:
                       - '30'
                       - '31'
@@ -588,31 +592,111 @@ provenance:
                       - '41'
                       - '42'
                       - '43'
+                      val_sequences:
                       - '44'
                       - '45'
-                      - '46'
-                      - '47'
-                      - '48'
-                      - '49'
-                      - '50'
-                      - '51'
-                      - '52'
-                      - '53'
-                      - '54'
-                      - '55'
-                      - '56'
-                      - '57'
-                      val_sequences:
-                      - '58'
-                      - '59'
-                      cache: runs/refine_cache_kitti_more
-                      val_cache: runs/refine_cache_kitti_more
+                      cache: runs/refine_cache_kitti_hdl64e_more
+                      val_cache: runs/refine_cache_kitti_hdl64e_more
                       augment: true
+                      keep_weight: 0.05
                       crop:
                       - 128
                       - 128
-                    init_from: null
+                    init_from:
+                      dir: runs/refine_kitti_keep_shipped
+                      sha256: 6d671ebe02c64acd589f900d59f36218e8132879cee8a706090b8ad25d874c9e
+                      steps: 3000
+                      wall_time_s: 1459.5
+                      data:
+                        model: models/kitti
+                        root: data/synth_kitti_more
+                        train_sequences:
+                        - '30'
+                        - '31'
+                        - '32'
+                        - '33'
+                        - '34'
+                        - '35'
+                        - '36'
+                        - '37'
+                        - '38'
+                        - '39'
+                        - '40'
+                        - '41'
+                        - '42'
+                        - '43'
+                        - '44'
+                        - '45'
+                        - '46'
+                        - '47'
+                        - '48'
+                        - '49'
+                        - '50'
+                        - '51'
+                        - '52'
+                        - '53'
+                        - '54'
+                        - '55'
+                        - '56'
+                        - '57'
+                        val_sequences:
+                        - '58'
+                        - '59'
+                        cache: runs/refine_cache_kitti_more
+                        val_cache: runs/refine_cache_kitti_more
+                        augment: true
+                        keep_weight: 0.05
+                        crop:
+                        - 128
+                        - 128
+                      init_from:
+                        dir: models/kitti/refine
+                        sha256: a7c9a1e407f39331d20b9f08720cf45a5e8845a4cd36f388758e22a78a385f24
+                        steps: 6000
+                        wall_time_s: 2534.7
+                        data:
+                          model: models/kitti
+                          root: data/synth_kitti_more
+                          train_sequences:
+                          - '30'
+                          - '31'
+                          - '32'
+                          - '33'
+                          - '34'
+                          - '35'
+                          - '36'
+                          - '37'
+                          - '38'
+                          - '39'
+                          - '40'
+                          - '41'
+                          - '42'
+                          - '43'
+                          - '44'
+                          - '45'
+                          - '46'
+                          - '47'
+                          - '48'
+                          - '49'
+                          - '50'
+                          - '51'
+                          - '52'
+                          - '53'
+                          - '54'
+                          - '55'
+                          - '56'
+                          - '57'
+                          val_sequences:
+                          - '58'
+                          - '59'
+                          cache: runs/refine_cache_kitti_more
+                          val_cache: runs/refine_cache_kitti_more
+                          augment: true
+                          crop:
+                          - 128
+                          - 128
+                        init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: e8046dde4d656224930946b0f412bc1e9b299f7723bfc413f861d65f996b9476
+  sha256: 8e9f9818a08aeae8cb63cbded24ed77c9e23626d8c6cb96e452fd0f9111b9664
