@@ -150,7 +150,7 @@ class RefineHead(nn.Module):
         """uint8 [B, X, Y, Z]: at the candidate voxels, occupied where the classes other than empty have more
         than `threshold` (default: the head's) of the probability, with the likeliest of them; the completion
         elsewhere (carved voxels empty)."""
-        out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
+        out = carved_emptied(completion, visibility)
         out[voxels] = decision(probs, self.threshold if threshold is None else threshold)
         return out
 
@@ -166,12 +166,17 @@ class RefineHead(nn.Module):
         ids = self.classes(completion)
         views = [self.lifted(ids, visibility, evidence, mirrored) for mirrored in (False, True)[:1 + self.mirror]]
         rows = self.candidates(completion, visibility).reshape(-1).nonzero().squeeze(1)
-        out = torch.where(visibility == FREE, 0, completion).to(torch.uint8)
+        out = carved_emptied(completion, visibility)
         flat = out.view(-1)
         for chunk in rows.split(ROW_CHUNK):
             probs = sum(self.row_logits(v, ids, chunk, evidence).softmax(1) for v in views) / len(views)
             flat[chunk] = decision(probs, self.threshold)
         return out
+
+
+def carved_emptied(completion: torch.Tensor, visibility: torch.Tensor) -> torch.Tensor:
+    """uint8 [B, X, Y, Z]: the completion with the carved (FREE) voxels emptied: what the head starts from."""
+    return torch.where(visibility == FREE, 0, completion).to(torch.uint8)
 
 
 def decision(probs: torch.Tensor, threshold: float) -> torch.Tensor:
