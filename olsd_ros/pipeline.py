@@ -355,8 +355,8 @@ class CompletionPipeline:
             with timer("observe"):
                 grids = enforce_observation(grids, fine, known)
                 if front is not None:
-                    unfilled, grids = grids, fill_unseen(grids, fine, front)
-                    filled = (grids[0] != unfilled[0]).cpu().numpy()
+                    grids, mask = fill_unseen(grids, fine, front)
+                    filled = mask[0].cpu().numpy()
             if refine:
                 with timer("refine"):
                     grids = self.refiner.apply(grids, fine, decoded)

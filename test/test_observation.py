@@ -89,9 +89,9 @@ def test_fill_unseen_fills_only_empty_uncarved_voxels(seed, samples):
     state = rng.integers(0, 3, shape).astype(np.uint8)
     other = rng.choice([0, 0, 5, 11], shape).astype(np.uint8)
     before = enforce_observation(grids, state)
-    out = fill_unseen(before, state, other).numpy()
-    filled = (before.numpy() == 0) & (state != carving.FREE) & (other != 0)
-    assert filled.any()
+    out, mask = fill_unseen(before, state, other)
+    out, filled = out.numpy(), (before.numpy() == 0) & (state != carving.FREE) & (other != 0)
+    assert filled.any() and np.array_equal(mask.numpy(), filled)
     for g, b in zip(out, before.numpy(), strict=True):
         assert not g[state == carving.FREE].any()  # carving still holds
         assert np.array_equal(g[b != 0], b[b != 0])  # nothing occupied changes class

@@ -169,7 +169,7 @@ def test_front_end_fill_adds_the_front_ends_completion_where_the_decoded_one_is_
     b = pipeline.complete(points, None, SamplingOptions(2, 2, seed=3), refine=False)
     hits, front = pipeline.segmenter.label_and_complete(vz.occupancy(points, KITTI))
     assert np.array_equal(hits, pipeline.segmenter.label_hits(vz.occupancy(points, KITTI)))
-    want = fill_unseen(torch.from_numpy(b.grid)[None], b.visibility, front)[0].numpy()
+    want = fill_unseen(torch.from_numpy(b.grid)[None], b.visibility, front)[0][0].numpy()
     assert np.array_equal(a.grid, want) and (a.grid != b.grid).any()
     assert np.array_equal(a.filled, a.grid != b.grid) and b.filled is None  # what the cache stores
     assert not a.grid[a.visibility == carving.FREE].any()

@@ -80,10 +80,12 @@ def enforce_observation(grids: torch.Tensor, state: np.ndarray, hit_labels: np.n
     return out
 
 
-def fill_unseen(grids: torch.Tensor, state: np.ndarray, other: np.ndarray) -> torch.Tensor:
-    """grids uint8 [S, X, Y, Z] with every voxel that is empty there, not carved (state uint8 [X, Y, Z] not FREE)
+def fill_unseen(grids: torch.Tensor, state: np.ndarray, other: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+    """(grids uint8 [S, X, Y, Z] with every voxel that is empty there, not carved (state uint8 [X, Y, Z] not FREE)
     and occupied in `other` uint8 [X, Y, Z] (another completion of the same scan, learning ids) given other's
-    class; occupied voxels and carved ones are left as they are, so the observation still holds."""
+    class, the bool [S, X, Y, Z] mask of those voxels); occupied voxels and carved ones are left as they are, so
+    the observation still holds."""
     st = torch.from_numpy(np.ascontiguousarray(state)).to(grids.device)
     extra = torch.from_numpy(np.ascontiguousarray(other)).to(grids.device)
-    return torch.where((grids == 0) & (st != FREE) & (extra != 0), extra, grids)
+    filled = (grids == 0) & (st != FREE) & (extra != 0)
+    return torch.where(filled, extra, grids), filled
