@@ -257,3 +257,24 @@ def test_olsd_carving_scores_each_margin_against_truth(seq, capsys):
     counts.add(carved, target, np.array([0, 0, 0, 1, 0], bool).reshape(5, 1, 1))
     assert (counts.occupied, counts.occupied_carved, counts.free, counts.free_carved) == (2, 1, 2, 1)
     assert counts.false_free == 0.5 and counts.free_proved == 0.5
+
+
+def test_olsd_carving_exact_compares_the_online_carving_with_the_ray_traversal(seq, capsys):
+    """`olsd carving --exact`: on every scan the hits agree exactly, most voxels share a state, nearly every voxel
+    the online carving frees is free for the traversal too; both margins, both times; counts by hand."""
+    from olsd_ros.cli.main import main
+    from olsd_ros.eval.carving_check import TraversalAgreement
+
+    assert main(["carving", str(seq), "--exact", "--max-frames", "2"]) == 0
+    rows = [line.split("|")[1:-1] for line in capsys.readouterr().out.splitlines() if line.startswith(f"| {seq}")]
+    assert {r[1].strip() for r in rows} == {"voxel", "grazing"}
+    for r in rows:
+        assert int(r[2]) == 2 and int(r[4]) == 0
+        assert float(r[3].strip(" %")) >= 90 and float(r[5].strip(" %")) >= 85 and 0 < float(r[6].strip(" %")) <= 100
+        assert float(r[7]) > 0 and float(r[8]) > 0
+    a = TraversalAgreement()
+    a.add(np.array([0, 1, 1, 2, 2], np.uint8), np.array([0, 1, 0, 2, 1], np.uint8))
+    assert (a.voxels, a.same, a.hits_differ, a.online_free, a.exact_free, a.both_free) == (5, 3, 1, 2, 2, 1)
+    assert a.agreement == 0.6 and a.free_precision == 0.5 and a.free_recall == 0.5
+    a += a
+    assert a.voxels == 10 and a.free_precision == 0.5

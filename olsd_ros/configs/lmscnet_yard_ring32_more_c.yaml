@@ -21,7 +21,7 @@ model:
   head_channels: 4                # features per voxel of the 3D head
   head_dilations: [1]             # one residual 3x3x3 conv per entry
 train:
-  steps: 2000
+  steps: 2400
   batch_size: 2
   lr: 0.00025
   weight_decay: 0.01
@@ -33,4 +33,4 @@ train:
   ckpt_every: 100
   log_every: 20
   eval_batches: 10
-  max_wall_s: 1500                # our run's wall clock (set when it ended): the run stops there
+  max_wall_s: 2369                # our run's wall clock: its cache and its 3000 steps, 2369 s (2122 s of steps)

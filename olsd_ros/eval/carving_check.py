@@ -1,9 +1,11 @@
 """How well a carving rule agrees with ground truth: of the scored voxels, the truth's occupied ones a scan's
 rays carve (the observation then forces them empty: lost geometry) and the truth's free ones they carve (free
-space the scan proves). Per sequence of a SemanticKITTI folder with voxel ground truth, per margin rule."""
+space the scan proves). Per sequence of a SemanticKITTI folder with voxel ground truth, per margin rule. And how
+the online projective carving agrees with the exact ray traversal, on any sequence of scans."""
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -73,4 +75,70 @@ def carving_counts(sequence: str, spec: SceneSpec, margins: tuple[str, ...], rea
             counts = CarvingCounts()
             counts.add(state == carving.FREE, target, state == carving.OCCUPIED)
             out[margin] = counts
+        yield frame_id, out
+
+
+@dataclass
+class TraversalAgreement:
+    """Voxels of some scans: the online projective carving (`fine_tri_state`) against the exact ray traversal
+    (`tri_state`), and the seconds each took."""
+
+    voxels: int = 0
+    same: int = 0
+    hits_differ: int = 0
+    online_free: int = 0
+    exact_free: int = 0
+    both_free: int = 0
+    online_s: float = 0.0
+    exact_s: float = 0.0
+
+    def add(self, online: np.ndarray, exact: np.ndarray) -> None:
+        """online, exact uint8 [X, Y, Z] tri-states of one scan."""
+        online_free, exact_free = online == carving.FREE, exact == carving.FREE
+        self.voxels += online.size
+        self.same += int((online == exact).sum())
+        self.hits_differ += int(((online == carving.OCCUPIED) != (exact == carving.OCCUPIED)).sum())
+        self.online_free += int(online_free.sum())
+        self.exact_free += int(exact_free.sum())
+        self.both_free += int((online_free & exact_free).sum())
+
+    def __iadd__(self, other: TraversalAgreement) -> TraversalAgreement:
+        for name in self.__dataclass_fields__:
+            setattr(self, name, getattr(self, name) + getattr(other, name))
+        return self
+
+    @property
+    def agreement(self) -> float:
+        """Share of all voxels in the same state."""
+        return self.same / max(self.voxels, 1)
+
+    @property
+    def free_precision(self) -> float:
+        """Share of the online carving's free voxels that the traversal frees too."""
+        return self.both_free / max(self.online_free, 1)
+
+    @property
+    def free_recall(self) -> float:
+        """Share of the traversal's free voxels that the online carving frees too."""
+        return self.both_free / max(self.exact_free, 1)
+
+
+def traversal_agreement(sequence: str, spec: SceneSpec, margins: tuple[str, ...], reach: int = 1,
+                        max_range: float = 80.0, max_frames: int | None = None,
+                        ) -> Iterator[tuple[int, dict[str, TraversalAgreement]]]:
+    """Yields (frame id, margin -> agreement of that scan) for each scan of the sequence (no truth needed); the
+    traversal's time is counted once per scan, in every margin's entry."""
+    reader = SequenceReader(sequence, spec.grid)
+    for frame_id in reader.frame_ids[:max_frames]:
+        xyz = reader.frame(frame_id).scan[:, :3]
+        start = time.perf_counter()
+        exact = carving.tri_state(xyz, spec, max_range)
+        exact_s = time.perf_counter() - start
+        out = {}
+        for margin in margins:
+            start = time.perf_counter()
+            online = carving.fine_tri_state(xyz, spec, max_range, reach, margin)
+            agreement = TraversalAgreement(online_s=time.perf_counter() - start, exact_s=exact_s)
+            agreement.add(online, exact)
+            out[margin] = agreement
         yield frame_id, out
