@@ -244,3 +244,13 @@ def test_provenance_names_the_commit_of_a_git_clone():
         pytest.skip("the tests do not run from a git clone")
     assert re.fullmatch(r"[0-9a-f]{40}(-dirty)?", git_revision())
     assert git_revision().startswith(head.stdout.strip())
+
+
+def test_every_committed_weights_file_matches_the_sha256_of_its_config():
+    """Every stage dir under models/ (shipped pipelines, baselines, candidates in training) holds the weights its
+    config names: not a Git LFS pointer, not a stale copy."""
+    configs = sorted((ROOT / "models").rglob("config.yaml"))
+    assert len(configs) >= 10
+    for config in configs:
+        weights = yaml.safe_load(config.read_text())["weights"]
+        assert sha256_of(config.parent / weights["file"]) == weights["sha256"], config
