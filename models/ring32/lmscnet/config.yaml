@@ -37,9 +37,9 @@ model:
   - 0.11437
   - 0.14389
 provenance:
-  steps: 2498
-  seed: 27
-  wall_time_s: 4963.3
+  steps: 2118
+  seed: 42
+  wall_time_s: 2370.0
   world_size: 1
   device: cpu
   data:
@@ -95,7 +95,7 @@ provenance:
     - 128
     - 128
   train:
-    steps: 4500
+    steps: 2400
     batch_size: 2
     lr: 0.00025
     weight_decay: 0.01
@@ -110,15 +110,15 @@ provenance:
     ckpt_every: 100
     log_every: 20
     eval_batches: 10
-    max_wall_s: 4962.0
-  git_revision: 2ebc57a4dcea13a4fb403f9177e311fc58007c01-dirty
+    max_wall_s: 2369.0
+  git_revision: b2c6683f614dd3b60567267f1c10cad3eef8ad90
   torch: 2.13.0+cpu
-  date: '2026-12-20T01:07:08Z'
+  date: '2026-12-22T09:46:47Z'
   init_from:
     dir: models/ring32/lmscnet
-    sha256: b1bbbe0ef5b69f4ba97fd4dcc61a3becb7d0413fda4cfba6e5b5bdfd1f25060d
-    steps: 2000
-    wall_time_s: 2457.9
+    sha256: b762c8b0752323d517b68e9e80276c0ffe9234f19df013f307c2e82131c15c01
+    steps: 2498
+    wall_time_s: 4963.3
     data:
       root: data/synth_kitti_yard_all
       train_sequences:
@@ -173,9 +173,9 @@ provenance:
       - 128
     init_from:
       dir: models/ring32/lmscnet
-      sha256: 146deb6990aa16fd31b1b1e3ce4f4cc7ab2fed9e352c37b70661229dd2708864
-      steps: 3300
-      wall_time_s: 4231.3
+      sha256: b1bbbe0ef5b69f4ba97fd4dcc61a3becb7d0413fda4cfba6e5b5bdfd1f25060d
+      steps: 2000
+      wall_time_s: 2457.9
       data:
         root: data/synth_kitti_yard_all
         train_sequences:
@@ -229,12 +229,12 @@ provenance:
         - 128
         - 128
       init_from:
-        dir: models/kitti/lmscnet
-        sha256: e6f634d69dc67df7c0467e4855f4c6c262d472bd15cc1ac9fecc797515b5693d
-        steps: 1300
-        wall_time_s: 1944.7
+        dir: models/ring32/lmscnet
+        sha256: 146deb6990aa16fd31b1b1e3ce4f4cc7ab2fed9e352c37b70661229dd2708864
+        steps: 3300
+        wall_time_s: 4231.3
         data:
-          root: data/synth_kitti_mix
+          root: data/synth_kitti_yard_all
           train_sequences:
           - '00'
           - '01'
@@ -281,20 +281,33 @@ provenance:
           val_sequences:
           - '28'
           - '29'
-          - '44'
-          - '45'
           augment: true
           crop:
           - 128
           - 128
         init_from:
           dir: models/kitti/lmscnet
-          sha256: 7f694a5fa513cf540ac175f0dc8447c27f6daec56ddfd3ba6a218aedf743c8a9
-          steps: 1400
-          wall_time_s: 1808.6
+          sha256: e6f634d69dc67df7c0467e4855f4c6c262d472bd15cc1ac9fecc797515b5693d
+          steps: 1300
+          wall_time_s: 1944.7
           data:
             root: data/synth_kitti_mix
             train_sequences:
+            - '00'
+            - '01'
+            - '02'
+            - '03'
+            - '04'
+            - '05'
+            - '06'
+            - '07'
+            - 08
+            - 09
+            - '10'
+            - '11'
+            - '12'
+            - '13'
+            - '14'
             - '15'
             - '16'
             - '17'
@@ -308,6 +321,14 @@ provenance:
             - '25'
             - '26'
             - '27'
+            - '30'
+            - '31'
+            - '32'
+            - '33'
+            - '34'
+            - '35'
+            - '36'
+            - '37'
             - '38'
             - '39'
             - '40'
@@ -324,28 +345,13 @@ provenance:
             - 128
             - 128
           init_from:
-            dir: runs/lmscnet_kitti_streets/model
-            sha256: 4058a8a8791f602630a56ec986e7482a87b504240a7af10a8595321ab595ca1d
-            steps: 2600
-            wall_time_s: 3116.9
+            dir: models/kitti/lmscnet
+            sha256: 7f694a5fa513cf540ac175f0dc8447c27f6daec56ddfd3ba6a218aedf743c8a9
+            steps: 1400
+            wall_time_s: 1808.6
             data:
-              root: data/synth_kitti_s1
+              root: data/synth_kitti_mix
               train_sequences:
-              - '00'
-              - '01'
-              - '02'
-              - '03'
-              - '04'
-              - '05'
-              - '06'
-              - '07'
-              - 08
-              - 09
-              - '10'
-              - '11'
-              - '12'
-              - '13'
-              - '14'
               - '15'
               - '16'
               - '17'
@@ -359,77 +365,28 @@ provenance:
               - '25'
               - '26'
               - '27'
-              - '28'
-              - '29'
-              - '30'
-              - '31'
-              - '32'
-              - '33'
-              - '34'
-              - '35'
-              - '36'
-              - '37'
               - '38'
               - '39'
               - '40'
               - '41'
               - '42'
               - '43'
+              val_sequences:
+              - '28'
+              - '29'
               - '44'
               - '45'
-              - '46'
-              - '47'
-              - '48'
-              - '49'
-              - '50'
-              - '51'
-              - '52'
-              - '53'
-              - '54'
-              - '55'
-              - '56'
-              - '57'
-              - '58'
-              - '59'
-              - '60'
-              - '61'
-              - '62'
-              - '63'
-              - '64'
-              - '65'
-              - '66'
-              - '67'
-              - '68'
-              - '69'
-              - '70'
-              - '71'
-              - '72'
-              - '73'
-              - '74'
-              - '75'
-              - '76'
-              - '77'
-              - '78'
-              - '79'
-              - '80'
-              - '81'
-              - '82'
-              val_sequences:
-              - '83'
-              - '84'
-              - '85'
-              - '86'
               augment: true
               crop:
               - 128
               - 128
             init_from:
-              dir: models/kitti/lmscnet
-              sha256: cc7e943233b82156a2a1feedc2dbbb24d718972a0f5bd1b2db61730a8055828c
-              steps: 3000
-              wall_time_s: 4163.5
+              dir: runs/lmscnet_kitti_streets/model
+              sha256: 4058a8a8791f602630a56ec986e7482a87b504240a7af10a8595321ab595ca1d
+              steps: 2600
+              wall_time_s: 3116.9
               data:
-                root: data/synth_kitti_mix
+                root: data/synth_kitti_s1
                 train_sequences:
                 - '00'
                 - '01'
@@ -459,6 +416,8 @@ provenance:
                 - '25'
                 - '26'
                 - '27'
+                - '28'
+                - '29'
                 - '30'
                 - '31'
                 - '32'
@@ -473,23 +432,90 @@ provenance:
                 - '41'
                 - '42'
                 - '43'
-                val_sequences:
-                - '28'
-                - '29'
                 - '44'
                 - '45'
+                - '46'
+                - '47'
+                - '48'
+                - '49'
+                - '50'
+                - '51'
+                - '52'
+                - '53'
+                - '54'
+                - '55'
+                - '56'
+                - '57'
+                - '58'
+                - '59'
+                - '60'
+                - '61'
+                - '62'
+                - '63'
+                - '64'
+                - '65'
+                - '66'
+                - '67'
+                - '68'
+                - '69'
+                - '70'
+                - '71'
+                - '72'
+                - '73'
+                - '74'
+                - '75'
+                - '76'
+                - '77'
+                - '78'
+                - '79'
+                - '80'
+                - '81'
+                - '82'
+                val_sequences:
+                - '83'
+                - '84'
+                - '85'
+                - '86'
                 augment: true
                 crop:
                 - 128
                 - 128
               init_from:
                 dir: models/kitti/lmscnet
-                sha256: afd02649e9f56213ff14a23a228f9c83a32a4db988f5a2c9a341a25beb01181f
-                steps: 800
-                wall_time_s: 1076.4
+                sha256: cc7e943233b82156a2a1feedc2dbbb24d718972a0f5bd1b2db61730a8055828c
+                steps: 3000
+                wall_time_s: 4163.5
                 data:
-                  root: data/synth_kitti_hdl64e_more
+                  root: data/synth_kitti_mix
                   train_sequences:
+                  - '00'
+                  - '01'
+                  - '02'
+                  - '03'
+                  - '04'
+                  - '05'
+                  - '06'
+                  - '07'
+                  - 08
+                  - 09
+                  - '10'
+                  - '11'
+                  - '12'
+                  - '13'
+                  - '14'
+                  - '15'
+                  - '16'
+                  - '17'
+                  - '18'
+                  - '19'
+                  - '20'
+                  - '21'
+                  - '22'
+                  - '23'
+                  - '24'
+                  - '25'
+                  - '26'
+                  - '27'
                   - '30'
                   - '31'
                   - '32'
@@ -505,6 +531,8 @@ provenance:
                   - '42'
                   - '43'
                   val_sequences:
+                  - '28'
+                  - '29'
                   - '44'
                   - '45'
                   augment: true
@@ -512,96 +540,82 @@ provenance:
                   - 128
                   - 128
                 init_from:
-                  dir: runs/lmscnet_kitti_hdl64e/model
-                  sha256: de24f7fd78256374b70c17f14eba6413ad0dd2da7387beb64a6c32ce883e9614
-                  steps: 3400
-                  wall_time_s: 4270.6
+                  dir: models/kitti/lmscnet
+                  sha256: afd02649e9f56213ff14a23a228f9c83a32a4db988f5a2c9a341a25beb01181f
+                  steps: 800
+                  wall_time_s: 1076.4
                   data:
-                    root: data/synth_kitti_hdl64e_train
+                    root: data/synth_kitti_hdl64e_more
                     train_sequences:
-                    - '00'
-                    - '01'
-                    - '02'
-                    - '03'
-                    - '04'
-                    - '05'
-                    - '06'
-                    - '07'
-                    - 08
-                    - 09
-                    - '10'
-                    - '11'
-                    - '12'
-                    - '13'
-                    - '14'
-                    - '15'
-                    - '16'
-                    - '17'
-                    - '18'
-                    - '19'
-                    - '20'
-                    - '21'
-                    - '22'
-                    - '23'
-                    - '24'
-                    - '25'
-                    - '26'
-                    - '27'
+                    - '30'
+                    - '31'
+                    - '32'
+                    - '33'
+                    - '34'
+                    - '35'
+                    - '36'
+                    - '37'
+                    - '38'
+                    - '39'
+                    - '40'
+                    - '41'
+                    - '42'
+                    - '43'
                     val_sequences:
-                    - '28'
-                    - '29'
+                    - '44'
+                    - '45'
                     augment: true
                     crop:
                     - 128
                     - 128
                   init_from:
-                    dir: models/kitti/lmscnet
-                    sha256: 71cd1c3168214e514d150b4f4780293459de60c8d143a9ec23df24a0b1a34f0a
-                    steps: 700
-                    wall_time_s: 837.8
+                    dir: runs/lmscnet_kitti_hdl64e/model
+                    sha256: de24f7fd78256374b70c17f14eba6413ad0dd2da7387beb64a6c32ce883e9614
+                    steps: 3400
+                    wall_time_s: 4270.6
                     data:
-                      root: data/synth_kitti_more
+                      root: data/synth_kitti_hdl64e_train
                       train_sequences:
-                      - '30'
-                      - '31'
-                      - '32'
-                      - '33'
-                      - '34'
-                      - '35'
-                      - '36'
-                      - '37'
-                      - '38'
-                      - '39'
-                      - '40'
-                      - '41'
-                      - '42'
-                      - '43'
-                      - '44'
-                      - '45'
-                      - '46'
-                      - '47'
-                      - '48'
-                      - '49'
-                      - '50'
-                      - '51'
-                      - '52'
-                      - '53'
-                      - '54'
-                      - '55'
-                      - '56'
-                      - '57'
+                      - '00'
+                      - '01'
+                      - '02'
+                      - '03'
+                      - '04'
+                      - '05'
+                      - '06'
+                      - '07'
+                      - 08
+                      - 09
+                      - '10'
+                      - '11'
+                      - '12'
+                      - '13'
+                      - '14'
+                      - '15'
+                      - '16'
+                      - '17'
+                      - '18'
+                      - '19'
+                      - '20'
+                      - '21'
+                      - '22'
+                      - '23'
+                      - '24'
+                      - '25'
+                      - '26'
+                      - '27'
                       val_sequences:
-                      - '58'
-                      - '59'
+                      - '28'
+                      - '29'
                       augment: true
                       crop:
                       - 128
                       - 128
                     init_from:
                       dir: models/kitti/lmscnet
-                      sha256: 358934b9c42b5a9615168d7c10a6231dc14f05205b13be82c4ac07743f6768c3
-                      steps: 2000
-                      wall_time_s: 3533.0
+                      sha256: 71cd1c3168214e514d150b4f4780293459de60c8d143a9ec23df24a0b1a34f0a
+                      steps: 700
+                      wall_time_s: 837.8
                       data:
                         root: data/synth_kitti_more
                         train_sequences:
@@ -642,52 +656,52 @@ provenance:
                         - 128
                       init_from:
                         dir: models/kitti/lmscnet
-                        sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
+                        sha256: 358934b9c42b5a9615168d7c10a6231dc14f05205b13be82c4ac07743f6768c3
                         steps: 2000
-                        wall_time_s: 3050.6
+                        wall_time_s: 3533.0
                         data:
-                          root: data/synth_kitti_train
+                          root: data/synth_kitti_more
                           train_sequences:
-                          - '00'
-                          - '01'
-                          - '02'
-                          - '03'
-                          - '04'
-                          - '06'
-                          - '07'
-                          - 08
-                          - 09
-                          - '10'
-                          - '11'
-                          - '12'
-                          - '13'
-                          - '14'
-                          - '15'
-                          - '16'
-                          - '17'
-                          - '18'
-                          - '19'
-                          - '20'
-                          - '21'
-                          - '22'
-                          - '23'
-                          - '24'
-                          - '25'
-                          - '26'
-                          - '27'
-                          - '28'
-                          - '29'
+                          - '30'
+                          - '31'
+                          - '32'
+                          - '33'
+                          - '34'
+                          - '35'
+                          - '36'
+                          - '37'
+                          - '38'
+                          - '39'
+                          - '40'
+                          - '41'
+                          - '42'
+                          - '43'
+                          - '44'
+                          - '45'
+                          - '46'
+                          - '47'
+                          - '48'
+                          - '49'
+                          - '50'
+                          - '51'
+                          - '52'
+                          - '53'
+                          - '54'
+                          - '55'
+                          - '56'
+                          - '57'
                           val_sequences:
-                          - '05'
+                          - '58'
+                          - '59'
                           augment: true
                           crop:
                           - 128
                           - 128
                         init_from:
                           dir: models/kitti/lmscnet
-                          sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
-                          steps: 1500
-                          wall_time_s: 1903.7
+                          sha256: 8acfd53936d5fcd6008132d655da0c3ce77bab6eed618bf21bfb936fc416e2e4
+                          steps: 2000
+                          wall_time_s: 3050.6
                           data:
                             root: data/synth_kitti_train
                             train_sequences:
@@ -696,6 +710,30 @@ provenance:
                             - '02'
                             - '03'
                             - '04'
+                            - '06'
+                            - '07'
+                            - 08
+                            - 09
+                            - '10'
+                            - '11'
+                            - '12'
+                            - '13'
+                            - '14'
+                            - '15'
+                            - '16'
+                            - '17'
+                            - '18'
+                            - '19'
+                            - '20'
+                            - '21'
+                            - '22'
+                            - '23'
+                            - '24'
+                            - '25'
+                            - '26'
+                            - '27'
+                            - '28'
+                            - '29'
                             val_sequences:
                             - '05'
                             augment: true
@@ -704,9 +742,9 @@ provenance:
                             - 128
                           init_from:
                             dir: models/kitti/lmscnet
-                            sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+                            sha256: f77a1f20375b35d74792d5551c612d424f9d843f2c8eff6650d640da1e347e29
                             steps: 1500
-                            wall_time_s: 1807.4
+                            wall_time_s: 1903.7
                             data:
                               root: data/synth_kitti_train
                               train_sequences:
@@ -723,9 +761,9 @@ provenance:
                               - 128
                             init_from:
                               dir: models/kitti/lmscnet
-                              sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
-                              steps: 1600
-                              wall_time_s: 1149.0
+                              sha256: d74d31765e557fc3075e131edc5f220a2c0e43bfcf0a14dc7121601f4bf8e3ba
+                              steps: 1500
+                              wall_time_s: 1807.4
                               data:
                                 root: data/synth_kitti_train
                                 train_sequences:
@@ -740,8 +778,27 @@ provenance:
                                 crop:
                                 - 128
                                 - 128
-                              init_from: null
+                              init_from:
+                                dir: models/kitti/lmscnet
+                                sha256: d6e3f4a1ec9480c7e1f52a8b8bad0c7e958afe9eae969702bfbecbbc0bef0db3
+                                steps: 1600
+                                wall_time_s: 1149.0
+                                data:
+                                  root: data/synth_kitti_train
+                                  train_sequences:
+                                  - '00'
+                                  - '01'
+                                  - '02'
+                                  - '03'
+                                  - '04'
+                                  val_sequences:
+                                  - '05'
+                                  augment: true
+                                  crop:
+                                  - 128
+                                  - 128
+                                init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: b762c8b0752323d517b68e9e80276c0ffe9234f19df013f307c2e82131c15c01
+  sha256: dbb98a906f950a976bf1fc0ea2e17856e3a5763b58269cedc04aa4688eb232fa
