@@ -1,10 +1,14 @@
 # stage 1 for generation, continued for much longer: the tenth stop's 2400-step run (structure_kitti_gen.yaml,
 # condition dropped for half the samples, 136 streets) left its unconditional samples scattered blobs where the
 # true structures have closed building blocks and rows of crowns, with the dropped-condition MSE still falling
-# (0.278 -> 0.264 at t = 750). The same model and data for 12,000 more steps, over several stops (--resume):
-#   olsd train structure --config olsd_ros/configs/structure_kitti_gen_long.yaml --init-from runs/structure_kitti_gen/model
-#   olsd train structure --config olsd_ros/configs/structure_kitti_gen_long.yaml --resume      # to continue
-# (runs/structure_kitti_gen/model: the first command of structure_kitti_gen.yaml; data: that file's header.)
+# (0.278 -> 0.264 at t = 750). The same model and data continued in parts that fit a session (runs/ does not
+# survive a machine, so each part starts from the committed weights of the one before, fresh optimizer, its own
+# warmup and cosine): models/candidates/structure_kitti_gen holds the latest part's export (models/candidates/README.md).
+#   olsd train structure --config olsd_ros/configs/structure_kitti_gen_long.yaml \
+#     --init-from models/candidates/structure_kitti_gen --seed SEED       # part N: seed 10 + N (part 2: 12)
+#   then copy runs/structure_kitti_gen_long/model/{config.yaml,model.safetensors} and metrics.jsonl (as
+#   metrics_partN.jsonl) into models/candidates/structure_kitti_gen
+# (part 1 is structure_kitti_gen.yaml's run itself; data: that file's header.)
 # Judged by the bench's generation extras on the choice scenes (bench_generation_stage1.yaml, --models) and by
 # the completion on validation before it could ship.
 stage: structure
@@ -32,7 +36,7 @@ model:
   cond_dropout: 0.5
   eval: {timesteps: [50, 250, 500, 750], samples: 2, steps: 5}
 train:
-  steps: 12000
+  steps: 2000
   batch_size: 4
   lr: 0.0002
   weight_decay: 0.01
@@ -40,7 +44,8 @@ train:
   grad_clip: 1.0
   ema_decay: 0.995
   num_workers: 0
-  eval_every: 1000
+  eval_every: 500
   ckpt_every: 100
   log_every: 25
   eval_batches: 3
+  max_wall_s: 2400                # a part's budget in a session: stop there (evaluated, saved, exported)
