@@ -1,6 +1,7 @@
 # The choice of a kitti stage 1 for generation (models/candidates/structure_kitti_gen, or a run's model dir):
-# generated scenes at the model dir's generation steps against the checkpoint-choice scenes (seed 700), never the bench's held-out ones; with the real
-# floor and stage 2 alone on the floor scenes' true structures (the same for every stage 1).
+# generated scenes at the model dir's generation steps against the checkpoint-choice scenes (seed 700), never
+# the bench's held-out ones; with the real floor and stage 2 alone on the floor scenes' true structures (the same
+# for every stage 1).
 #   olsd bench --config olsd_ros/configs/bench_generation_stage1.yaml --out runs/bench_gen_s1_shipped --extras-only
 #   mkdir -p runs/kitti_s1gen && cp models/kitti/defaults.yaml runs/kitti_s1gen/ && printf '%s\n' \
 #     'vae: ../../models/kitti/vae' 'structure: ../../models/candidates/structure_kitti_gen' \
