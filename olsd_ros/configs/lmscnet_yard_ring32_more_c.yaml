@@ -1,5 +1,5 @@
 # The 32-ring yard baseline (models/ring32/lmscnet, lmscnet_yard_ring32_more_b.yaml) continued for the wall clock of
-# our fifteenth-stop yard run (refine_yard_ring32_fill.yaml: its cache and its head), on the same data as before:
+# our sixteenth-stop yard run (refine_yard_ring32_fill.yaml: its cache and its head, 2369 s), on the same data:
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_yard_ring32_more_c.yaml --init-from models/ring32/lmscnet
 #   olsd train lmscnet --config olsd_ros/configs/lmscnet_yard_ring32_more_c.yaml --resume      # to continue
 # Data: data/synth_kitti_yard_all of lmscnet_yard_ring32.yaml.

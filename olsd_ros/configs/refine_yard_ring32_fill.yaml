@@ -1,6 +1,8 @@
-# The 32-ring yard pipeline given kitti's fourteenth-stop recipe (models/kitti/README.md): the yard baseline's network
-# (models/ring32/lmscnet) as the front end, its own completion filling what the decoded one leaves empty and the
-# scan did not carve (front_end_fill), and the yard head continued on those filled completions with the keep term:
+# The 32-ring yard pipeline given kitti's fourteenth-stop recipe (models/kitti/README.md): the yard baseline's
+# network as the front end (models/ring32/lmscnet of the tenth stop, sha256 b762c8b0...; since the sixteenth stop
+# the dir holds its continuation, `git show 383b782^:models/ring32/lmscnet/model.safetensors` gives it back), its
+# own completion filling what the decoded one leaves empty and the scan did not carve (front_end_fill), and the
+# yard head continued on those filled completions with the keep term (sixteenth stop: not kept, ring32 card):
 #   mkdir -p runs/ring32_fill && printf '%s\n' 'carving_margin: grazing' 'structure_steps: 1' 'latent_steps: 1' \
 #     'front_end_fill: true' > runs/ring32_fill/defaults.yaml && printf '%s\n' 'vae: ../../models/kitti/vae' \
 #     'structure: ../../models/ring32/structure' 'latent: ../../models/ring32/latent' \
