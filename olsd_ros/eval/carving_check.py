@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import TypeVar
 
 import numpy as np
 
@@ -17,6 +18,15 @@ from olsd_ros.grid import carving
 from olsd_ros.grid.clean import usable
 from olsd_ros.spec import SceneSpec
 from olsd_ros.taxonomy import IGNORE
+
+_Counts = TypeVar("_Counts")
+
+
+def _summed(total: _Counts, other: _Counts) -> _Counts:
+    """`total` with every dataclass field of `other` added to its own (the += of the count classes here)."""
+    for field in fields(total):
+        setattr(total, field.name, getattr(total, field.name) + getattr(other, field.name))
+    return total
 
 
 @dataclass
@@ -39,11 +49,7 @@ class CarvingCounts:
         self.free_carved += int((free & carved).sum())
 
     def __iadd__(self, other: CarvingCounts) -> CarvingCounts:
-        self.occupied += other.occupied
-        self.occupied_carved += other.occupied_carved
-        self.free += other.free
-        self.free_carved += other.free_carved
-        return self
+        return _summed(self, other)
 
     @property
     def false_free(self) -> float:
@@ -103,9 +109,7 @@ class TraversalAgreement:
         self.both_free += int((online_free & exact_free).sum())
 
     def __iadd__(self, other: TraversalAgreement) -> TraversalAgreement:
-        for name in self.__dataclass_fields__:
-            setattr(self, name, getattr(self, name) + getattr(other, name))
-        return self
+        return _summed(self, other)
 
     @property
     def agreement(self) -> float:
