@@ -155,6 +155,31 @@ def test_conditional_unet_drop_and_guidance():
         StructureUNet((4, 8), 1, groups=4)(x, t, cond.expand(2, -1, -1, -1, -1))
 
 
+def test_bottleneck_attention_starts_as_identity_and_sees_the_whole_grid():
+    from olsd_ros.structure.unet import SelfAttention3d
+
+    torch.manual_seed(0)
+    plain = StructureUNet((4, 8), 1, cond_channels=3, groups=4)
+    for p in plain.parameters():
+        torch.nn.init.normal_(p, std=0.1)
+    grown = StructureUNet((4, 8), 1, cond_channels=3, groups=4, attention=True)
+    missing, unexpected = grown.load_state_dict(plain.state_dict(), strict=False)
+    assert sorted(missing) == sorted(grown.optional_keys) and missing and not unexpected
+    x, t = torch.randn(2, 1, 8, 8, 4), torch.tensor([10, 500])
+    with torch.no_grad():
+        assert torch.allclose(grown(x, t), plain(x, t), atol=1e-6)  # zero output projection: unchanged at first
+    attn = SelfAttention3d(8, heads=4, groups=4)
+    for p in attn.parameters():
+        torch.nn.init.normal_(p, std=0.3)
+    h = torch.randn(1, 8, 4, 4, 2)
+    far = h.clone()
+    far[0, :, 3, 3, 1] += 5.0  # one cell in the far corner changes
+    with torch.no_grad():
+        assert not torch.allclose(attn(h)[0, :, 0, 0, 0], attn(far)[0, :, 0, 0, 0])  # cell (0, 0, 0) sees it
+    with pytest.raises(ValueError, match="heads"):
+        SelfAttention3d(6, heads=4)
+
+
 def test_config_errors(dataset_root):
     with pytest.raises(ConfigError, match="chanels"):
         StructureTask(load_config(TINY, {"model": {"chanels": [4, 8]}}))

@@ -18,7 +18,8 @@ class StructureConfig:
     (clip clamps the predicted x0 to [-clip, clip]; the split grid lives in {-1, +1}). `condition`: the scan
     features the model takes (names of structure.condition.FEATURES, in that order; empty = unconditional);
     `cond_dropout`: share of training samples whose condition is dropped (so it also samples unconditionally
-    and supports classifier-free guidance)."""
+    and supports classifier-free guidance); `attention`: self-attention over the lowest level's cells
+    (StructureUNet)."""
 
     channels: tuple[int, ...] = (32, 64, 128)
     blocks_per_level: int = 1
@@ -34,6 +35,7 @@ class StructureConfig:
     clip: float | None = 1.0
     condition: tuple[str, ...] = ()
     cond_dropout: float = 0.0
+    attention: bool = False
 
     def __post_init__(self) -> None:
         if self.condition and self.condition != FEATURES:
@@ -64,7 +66,8 @@ class StructureConfig:
         return d
 
     def build_unet(self) -> StructureUNet:
-        return StructureUNet(self.channels, self.blocks_per_level, 1, self.groups, self.dropout, len(self.condition))
+        return StructureUNet(self.channels, self.blocks_per_level, 1, self.groups, self.dropout, len(self.condition),
+                             self.attention)
 
     @property
     def conditional(self) -> bool:

@@ -1,7 +1,9 @@
 """A small 3D U-Net over the coarse split grid [B, 1, 32, 32, 16] with a timestep embedding (FiLM).
 
 Levels: `channels[i]` at resolution grid / 2^i (stride-2 conv down, nearest-upsample + conv up), skip
-concatenation per level, two residual blocks in the middle. (32, 64, 128) works at 32x32x16, 16x16x8 and 8x8x4.
+concatenation per level, two residual blocks in the middle, optionally with self-attention over every cell of the
+lowest level between them (`attention`: the whole scene in one step, where the convolutions see a few cells).
+(32, 64, 128) works at 32x32x16, 16x16x8 and 8x8x4.
 """
 
 from __future__ import annotations
@@ -44,6 +46,29 @@ class ResBlock3d(nn.Module):
         return self.skip(x) + self.conv2(self.dropout(F.silu(h)))
 
 
+class SelfAttention3d(nn.Module):
+    """Multi-head self-attention over the X * Y * Z cells of [B, C, X, Y, Z], residual: GroupNorm, one linear for
+    q, k, v, scaled dot-product attention, a zero-initialized output projection (so a block added to a trained
+    U-Net first leaves its output unchanged)."""
+
+    def __init__(self, channels: int, heads: int = 4, groups: int = 8) -> None:
+        super().__init__()
+        if channels % heads:
+            raise ValueError(f"SelfAttention3d: {channels} channels do not split into {heads} heads")
+        self.heads = heads
+        self.norm, self.qkv = group_norm(channels, groups), nn.Linear(channels, 3 * channels)
+        self.proj = nn.Linear(channels, channels)
+        nn.init.zeros_(self.proj.weight)
+        nn.init.zeros_(self.proj.bias)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        b, c = x.shape[:2]
+        tokens = self.norm(x).flatten(2).transpose(1, 2)  # [B, N, C]
+        q, k, v = self.qkv(tokens).view(b, -1, 3, self.heads, c // self.heads).permute(2, 0, 3, 1, 4)
+        h = F.scaled_dot_product_attention(q, k, v).transpose(1, 2).reshape(b, -1, c)
+        return x + self.proj(h).transpose(1, 2).reshape(x.shape)
+
+
 class Upsample3d(nn.Module):
     """Nearest x2 upsampling then a 3x3x3 conv."""
 
@@ -58,11 +83,12 @@ class Upsample3d(nn.Module):
 class StructureUNet(nn.Module):
     """Denoiser of the split grid: forward(x_t [B, C, X, Y, Z], t [B], cond [B, K, X, Y, Z] or None)
     -> [B, C, X, Y, Z] (eps, x0 or v). With `cond_channels` K > 0 the condition is concatenated to the input
-    (None: all zeros, the dropped condition). X, Y, Z must be divisible by 2^(len(channels) - 1).
+    (None: all zeros, the dropped condition). X, Y, Z must be divisible by 2^(len(channels) - 1). `attention`:
+    self-attention between the two middle blocks (SelfAttention3d).
     """
 
     def __init__(self, channels: Sequence[int] = (32, 64, 128), blocks_per_level: int = 1, in_channels: int = 1,
-                 groups: int = 8, dropout: float = 0.0, cond_channels: int = 0) -> None:
+                 groups: int = 8, dropout: float = 0.0, cond_channels: int = 0, attention: bool = False) -> None:
         super().__init__()
         channels = list(channels)
         self.channels, emb_dim = channels, 4 * channels[0]
@@ -78,6 +104,7 @@ class StructureUNet(nn.Module):
             if i < len(channels) - 1:
                 self.downs.append(Conv3d(ch, ch, 3, stride=2, padding=1))
         self.mid = nn.ModuleList([ResBlock3d(prev, prev, emb_dim, groups, dropout) for _ in range(2)])
+        self.mid_attention = SelfAttention3d(prev, groups=groups) if attention else None
         self.up_blocks, self.ups = nn.ModuleList(), nn.ModuleList()
         for i in reversed(range(len(channels))):
             ch = channels[i]
@@ -90,6 +117,12 @@ class StructureUNet(nn.Module):
         self.conv_out = Conv3d(channels[0], in_channels, 3, padding=1)
         nn.init.zeros_(self.conv_out.weight)
         nn.init.zeros_(self.conv_out.bias)
+
+    @property
+    def optional_keys(self) -> tuple[str, ...]:
+        """State-dict keys a U-Net with attention may lack when it starts from one without (--init-from): the
+        attention block, whose zero output projection leaves the trained U-Net's output unchanged."""
+        return tuple(k for k in self.state_dict() if k.startswith("mid_attention."))
 
     def check_shape(self, x: torch.Tensor) -> None:
         factor = 2 ** (len(self.channels) - 1)
@@ -116,8 +149,10 @@ class StructureUNet(nn.Module):
             skips.append(h)
             if i < len(self.downs):
                 h = self.downs[i](h)
-        for block in self.mid:
-            h = block(h, emb)
+        h = self.mid[0](h, emb)
+        if self.mid_attention is not None:
+            h = self.mid_attention(h)
+        h = self.mid[1](h, emb)
         for j, blocks in enumerate(self.up_blocks):
             h = torch.cat([h, skips.pop()], dim=1)
             for block in blocks:
