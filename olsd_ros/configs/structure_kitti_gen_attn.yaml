@@ -7,6 +7,8 @@
 #   olsd train structure --config olsd_ros/configs/structure_kitti_gen_attn.yaml \
 #     --init-from models/candidates/structure_kitti_gen
 # Judged like the parts: bench_generation_stage1.yaml with `structure: ../structure_kitti_gen_attn/model`.
+# Seventeenth stop: 4000 steps, 4340 s; dropped-condition MSE at t = 750 0.2618 at the end (part 2's), generation
+# on the choice scenes part 2's figures: not kept, weights not committed (models/candidates/README.md).
 stage: structure
 spec: kitti
 seed: 20
