@@ -27,10 +27,11 @@ from olsd_ros.synth.lidar import (
     hdl64e_kitti,
     indoor_lidar,
 )
-from olsd_ros.synth.primitives import BOX, PrimitiveList
+from olsd_ros.synth.primitives import BOX, CYLINDER, PrimitiveList
 from olsd_ros.synth.scene import Path as RoadPath
 from olsd_ros.synth.scene import Scene
 from olsd_ros.synth.street import street_scene
+from olsd_ros.synth.truth import frame_truth
 from olsd_ros.synth.writer import SynthError, SynthOptions, synthesize, synthesize_sequence
 from olsd_ros.taxonomy import INDOOR, SEMANTIC_KITTI
 
@@ -185,6 +186,42 @@ def test_indoor_preset(tmp_path):
     hit = occupancy(frame.scan, INDOOR_SPEC)
     assert (gt[hit] > 0).mean() >= 0.99
     assert {2} <= set(np.unique(frame.labels).tolist())
+
+
+def _pole_truth(rule: str) -> tuple[np.ndarray, np.ndarray]:
+    """Pole voxels (bool [X, Y, Z]) of a 0.12 m pole 10 m ahead by a thin-solid rule, and the voxel centres in
+    the world (float [X, Y, Z, 3])."""
+    n = 240
+    ground = GroundMap(np.full((n, n), 40, np.uint16), np.zeros((n, n), bool), np.full((n, n), 0.25, np.float32),
+                       np.array([-60.0, -60.0]), 0.5, 0.15, 40)
+    solids = PrimitiveList()
+    solids.add(CYLINDER, (10.07, 0.33, 2.0), (0.06, 0.06, 2.0), 0.0, 80, 0.3)
+    scene = Scene(ground, solids.build(), ego=RoadPath.from_points(np.array([[0.0, 0.0], [100.0, 0.0]])),
+                  bounce=0.0)
+    raw, _ = frame_truth(scene, 0.0, KITTI, np.zeros((0, 4), np.float32), np.zeros(0, np.uint32), thin_rule=rule)
+    axes = [KITTI.lower[a] + (np.arange(KITTI.grid[a]) + 0.5) * KITTI.voxel_size for a in range(3)]
+    pose = scene.sensor_pose(0.0)
+    centres = np.stack(np.meshgrid(*axes, indexing="ij"), -1) @ pose[:3, :3].T + pose[:3, 3]
+    return raw == 80, centres
+
+
+def test_overlap_truth_paints_thin_poles_as_thin_as_they_are():
+    widened, centres = _pole_truth("widened")
+    overlap, _ = _pole_truth("overlap")
+    layers = [z for z in range(KITTI.grid[2]) if overlap[:, :, z].any()]
+    assert len(layers) >= 15  # the pole's 4 m above the ground, none of it lost between samples
+    per_layer = np.array([overlap[:, :, z].sum() for z in layers])
+    assert per_layer.min() >= 1 and per_layer.max() <= 4
+    assert np.mean([widened[:, :, z].sum() for z in layers]) >= 4 > per_layer.mean()
+    assert not (overlap & ~widened).any()
+    # every voxel painted holds part of the pole: its centre within the pole's radius + half a voxel diagonal
+    dist = np.linalg.norm(centres[overlap][:, :2] - [10.07, 0.33], axis=1)
+    assert dist.max() <= 0.06 + 0.03 + KITTI.voxel_size * np.sqrt(0.5)
+
+
+def test_bad_thin_truth_rule_is_reported():
+    with pytest.raises(SynthError, match="thin_truth"):
+        SynthOptions("kitti", thin_truth="fat").check()
 
 
 @pytest.mark.parametrize("argv", [["--preset", "outdoor"], ["--frames", "0"], ["--sequences", "0"],

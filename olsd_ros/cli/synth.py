@@ -31,6 +31,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="kitti: the share of scenes drawn as yards (a courtyard 6-18 m across closed by buildings, "
                    "walls and fences, crossed slowly by a small robot with its sensor 0.5-1.3 m up: close range "
                    "under open sky, like the real 32-ring message); default 0")
+    p.add_argument("--thin-truth", choices=("widened", "overlap"), default="widened",
+                   help="how the ground truth paints solids less than two voxels thick (poles, fences, signs): "
+                   "widened to 0.72 voxel, every voxel one of whose corners they reach (the default; 5.3 voxels per "
+                   "layer for a pole), or overlap, the voxels they pass through (2-4, like the real sample's poles)")
     p.add_argument("--out", required=True, help="output root; sequences go to OUT/sequences/NN")
     p.add_argument("--overwrite", action="store_true", help="replace sequences that already exist")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -43,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
 
     lidar = SENSORS[args.sensor]() if args.sensor else None
     opts = SynthOptions(preset=args.preset, frames=args.frames, gt_every=args.gt_every, lidar=lidar,
-                        residential=args.residential, yard=args.yard)
+                        residential=args.residential, yard=args.yard, thin_truth=args.thin_truth)
     folders = synthesize(args.out, args.seed, args.sequences, opts, args.overwrite, not args.no_progress,
                          args.first)
     for folder in folders:

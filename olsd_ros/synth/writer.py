@@ -22,7 +22,7 @@ from olsd_ros.synth.lidar import LidarConfig, Scan, cast, hdl64e, indoor_lidar
 from olsd_ros.synth.room import room_scene
 from olsd_ros.synth.scene import Scene
 from olsd_ros.synth.street import street_scene
-from olsd_ros.synth.truth import frame_truth
+from olsd_ros.synth.truth import THIN_RULES, frame_truth
 from olsd_ros.synth.visibility import WorldObserved, frame_visibility
 from olsd_ros.synth.yard import yard_scene
 
@@ -52,7 +52,8 @@ class SynthOptions:
     """preset: kitti or indoor; frames per sequence; gt_every: a ground-truth frame every n frames;
     lidar: sensor (None = the preset's: HDL-64E-like outdoor, 32 beams indoor); residential: the share of
     kitti streets drawn as residential ones (street.py; 0 writes the streets of before); yard: the share of
-    kitti scenes drawn as yards crossed by a small robot (yard.py; drawn first, 0: no draw)."""
+    kitti scenes drawn as yards crossed by a small robot (yard.py; drawn first, 0: no draw); thin_truth: how
+    the ground truth paints solids less than two voxels thick (truth.py: widened or overlap)."""
 
     preset: str = "kitti"
     frames: int = 50
@@ -60,6 +61,7 @@ class SynthOptions:
     lidar: LidarConfig | None = None
     residential: float = 0.0
     yard: float = 0.0
+    thin_truth: str = "widened"
 
     def check(self) -> None:
         get_spec(self.preset)
@@ -73,6 +75,8 @@ class SynthOptions:
             raise SynthError(f"yard is a share of the scenes, in 0..1; got {self.yard}")
         if (self.residential > 0.0 or self.yard > 0.0) and self.preset == "indoor":
             raise SynthError("residential streets and yards are kitti-preset options; the indoor preset has rooms")
+        if self.thin_truth not in THIN_RULES:
+            raise SynthError(f"thin_truth must be one of {', '.join(THIN_RULES)}; got {self.thin_truth!r}")
 
     @property
     def sensor(self) -> LidarConfig:
@@ -132,7 +136,8 @@ def _write(folder: Path, opts: SynthOptions, seed: int, index: int, progress: bo
         for f in gt_frames:
             start = time.perf_counter()
             scan = kept.pop(f)
-            labels, covered = frame_truth(scene, float(times[f]), spec, scan.points, scan.label, indoor)
+            labels, covered = frame_truth(scene, float(times[f]), spec, scan.points, scan.label, indoor,
+                                           opts.thin_truth)
             invalid, occluded = frame_visibility(scan.points, poses[f], spec, world)
             vox = folder / "voxels"
             sk.write_voxel_bits(vox / f"{f:06d}.bin", occupancy(scan.points, spec))
