@@ -32,9 +32,9 @@ model:
   cond_dropout: 0.5
   attention: false
 provenance:
-  steps: 2000
-  seed: 15
-  wall_time_s: 2270.6
+  steps: 1951
+  seed: 16
+  wall_time_s: 2401.0
   world_size: 1
   device: cpu
   data:
@@ -195,14 +195,14 @@ provenance:
     log_every: 25
     eval_batches: 3
     max_wall_s: 2400.0
-  git_revision: 5cb0fa44ad45a426579169e280f7d15c45f51df3
+  git_revision: ba0e52d105da93e283f6ed548e08ba4573d62e34
   torch: 2.13.0+cpu
-  date: '2026-12-22T14:58:56Z'
+  date: '2026-12-22T16:08:28Z'
   init_from:
     dir: models/candidates/structure_kitti_gen
-    sha256: 1149d9ab60e73b9c931500ea6bfde985770afda4876814e6177d377df173be77
+    sha256: d61df2602221cdb42470ed75150c0ad612130e21591933a39a7902d39ba8c69d
     steps: 2000
-    wall_time_s: 2236.0
+    wall_time_s: 2270.6
     data:
       root: data/synth_kitti_s1gen
       train_sequences:
@@ -346,9 +346,9 @@ provenance:
       augment: true
     init_from:
       dir: models/candidates/structure_kitti_gen
-      sha256: 340e6bd82891a2f8eb0bf66652b745709ddbb8bf72f594d8099c04d21a5af090
+      sha256: 1149d9ab60e73b9c931500ea6bfde985770afda4876814e6177d377df173be77
       steps: 2000
-      wall_time_s: 2261.5
+      wall_time_s: 2236.0
       data:
         root: data/synth_kitti_s1gen
         train_sequences:
@@ -492,9 +492,9 @@ provenance:
         augment: true
       init_from:
         dir: models/candidates/structure_kitti_gen
-        sha256: 549f9be4a6183c9af936b1b06200f8cc44e92354c8b2def8b83cb26c9cbf062d
-        steps: 1794
-        wall_time_s: 2401.0
+        sha256: 340e6bd82891a2f8eb0bf66652b745709ddbb8bf72f594d8099c04d21a5af090
+        steps: 2000
+        wall_time_s: 2261.5
         data:
           root: data/synth_kitti_s1gen
           train_sequences:
@@ -638,9 +638,9 @@ provenance:
           augment: true
         init_from:
           dir: models/candidates/structure_kitti_gen
-          sha256: 736524ad356f8f27bedd177fdc56fc55c6ea3def060778edf5d464ddb6c491a5
-          steps: 2400
-          wall_time_s: 3401.5
+          sha256: 549f9be4a6183c9af936b1b06200f8cc44e92354c8b2def8b83cb26c9cbf062d
+          steps: 1794
+          wall_time_s: 2401.0
           data:
             root: data/synth_kitti_s1gen
             train_sequences:
@@ -783,12 +783,12 @@ provenance:
             - '05'
             augment: true
           init_from:
-            dir: models/kitti/structure
-            sha256: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
-            steps: 1500
-            wall_time_s: 2497.9
+            dir: models/candidates/structure_kitti_gen
+            sha256: 736524ad356f8f27bedd177fdc56fc55c6ea3def060778edf5d464ddb6c491a5
+            steps: 2400
+            wall_time_s: 3401.5
             data:
-              root: data/synth_kitti_train
+              root: data/synth_kitti_s1gen
               train_sequences:
               - '00'
               - '01'
@@ -819,14 +819,120 @@ provenance:
               - '27'
               - '28'
               - '29'
+              - '30'
+              - '31'
+              - '32'
+              - '33'
+              - '34'
+              - '35'
+              - '100'
+              - '101'
+              - '102'
+              - '103'
+              - '104'
+              - '105'
+              - '106'
+              - '107'
+              - '108'
+              - '109'
+              - '110'
+              - '111'
+              - '112'
+              - '113'
+              - '114'
+              - '115'
+              - '116'
+              - '117'
+              - '118'
+              - '119'
+              - '120'
+              - '121'
+              - '122'
+              - '123'
+              - '124'
+              - '125'
+              - '126'
+              - '127'
+              - '128'
+              - '129'
+              - '130'
+              - '131'
+              - '132'
+              - '133'
+              - '134'
+              - '135'
+              - '136'
+              - '137'
+              - '138'
+              - '139'
+              - '140'
+              - '141'
+              - '142'
+              - '143'
+              - '144'
+              - '145'
+              - '146'
+              - '147'
+              - '148'
+              - '149'
+              - '150'
+              - '151'
+              - '152'
+              - '153'
+              - '154'
+              - '155'
+              - '156'
+              - '157'
+              - '158'
+              - '159'
+              - '160'
+              - '161'
+              - '162'
+              - '163'
+              - '164'
+              - '165'
+              - '166'
+              - '167'
+              - '168'
+              - '169'
+              - '170'
+              - '171'
+              - '172'
+              - '173'
+              - '174'
+              - '175'
+              - '176'
+              - '177'
+              - '178'
+              - '179'
+              - '180'
+              - '181'
+              - '182'
+              - '183'
+              - '184'
+              - '185'
+              - '186'
+              - '187'
+              - '188'
+              - '189'
+              - '190'
+              - '191'
+              - '192'
+              - '193'
+              - '194'
+              - '195'
+              - '196'
+              - '197'
+              - '198'
+              - '199'
               val_sequences:
               - '05'
               augment: true
             init_from:
               dir: models/kitti/structure
-              sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457
-              steps: 1000
-              wall_time_s: 1139.7
+              sha256: 3008101d889113474cb14d13270330be68aadf7f6b1021bf28b40970c460315f
+              steps: 1500
+              wall_time_s: 2497.9
               data:
                 root: data/synth_kitti_train
                 train_sequences:
@@ -835,14 +941,38 @@ provenance:
                 - '02'
                 - '03'
                 - '04'
+                - '06'
+                - '07'
+                - 08
+                - 09
+                - '10'
+                - '11'
+                - '12'
+                - '13'
+                - '14'
+                - '15'
+                - '16'
+                - '17'
+                - '18'
+                - '19'
+                - '20'
+                - '21'
+                - '22'
+                - '23'
+                - '24'
+                - '25'
+                - '26'
+                - '27'
+                - '28'
+                - '29'
                 val_sequences:
                 - '05'
                 augment: true
               init_from:
-                dir: runs/structure_kitti_cond/model
-                sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
-                steps: 3500
-                wall_time_s: 2938.1
+                dir: models/kitti/structure
+                sha256: d041f6fcea0d839b0380d495755026b576a7f7ff19f73419581b5739f608f457
+                steps: 1000
+                wall_time_s: 1139.7
                 data:
                   root: data/synth_kitti_train
                   train_sequences:
@@ -854,8 +984,24 @@ provenance:
                   val_sequences:
                   - '05'
                   augment: true
-                init_from: null
+                init_from:
+                  dir: runs/structure_kitti_cond/model
+                  sha256: d5848a1661bfeed8b7ae960a702f35e14592831cd5d4c022f330ad0510c3d937
+                  steps: 3500
+                  wall_time_s: 2938.1
+                  data:
+                    root: data/synth_kitti_train
+                    train_sequences:
+                    - '00'
+                    - '01'
+                    - '02'
+                    - '03'
+                    - '04'
+                    val_sequences:
+                    - '05'
+                    augment: true
+                  init_from: null
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: d61df2602221cdb42470ed75150c0ad612130e21591933a39a7902d39ba8c69d
+  sha256: 5626ec887694ce5b611276336b768b36f97f7e954b4b6a8c79926c565766bfc0
