@@ -13,7 +13,9 @@ sweep_frames: 2                # GT frames per held-out sequence in the sweeps
 scenes:
   kitti:
     models: models/kitti
-    data: data/synth_kitti_val          # olsd synth --preset kitti --seed 900 --sequences 3 --frames 20 --gt-every 5
+    # thin-solid truth since 2026-12-22 (the shipped head is trained on it; the widened truth's poles are twice
+    # as wide as the real sample's: olsd_ros/synth/truth.py, the kitti card)
+    data: data/synth_kitti_val_thin     # olsd synth --preset kitti --seed 900 --sequences 3 --frames 20 --gt-every 5 --thin-truth overlap
     sequences: ["00", "01", "02"]
     # steps: the model dir's generation default (0, 0) and the completion's 1 + 1 (the benches before 2026-12-19)
     generation: {samples: 8, floor_root: data/synth_kitti_train, floor_sequences: ["05"], floor_count: 8,
@@ -33,7 +35,7 @@ real:
   accumulate: [9, 2]
 truth_check:               # held-out synthetic streets of the real-like sensor: voxel truth vs accumulated truth
   scene: kitti
-  data: data/synth_kitti_hdl64e_val   # olsd synth --preset kitti --sensor hdl64e_kitti --seed 900 --sequences 3 --frames 20 --gt-every 5
+  data: data/synth_kitti_hdl64e_val_thin   # olsd synth --preset kitti --sensor hdl64e_kitti --seed 900 --sequences 3 --frames 20 --gt-every 5 --thin-truth overlap
   sequences: ["00", "01", "02"]
   accumulate: [9, 2]
   frames: 10               # scans per sequence scored against accumulated truth (the voxel truth: frames 0, 5, 10, 15)
