@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import argparse
 
+from olsd_ros.synth.truth import THIN_RULES
+
 # olsd_ros.synth.lidar.SENSORS, without importing it
 SENSOR_NAMES = ("hdl64e", "hdl64e_kitti", "ring32", "ring32_measured", "indoor32")
 
@@ -31,7 +33,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="kitti: the share of scenes drawn as yards (a courtyard 6-18 m across closed by buildings, "
                    "walls and fences, crossed slowly by a small robot with its sensor 0.5-1.3 m up: close range "
                    "under open sky, like the real 32-ring message); default 0")
-    p.add_argument("--thin-truth", choices=("widened", "overlap"), default="widened",
+    p.add_argument("--thin-truth", choices=THIN_RULES, default=THIN_RULES[0],
                    help="how the ground truth paints solids less than two voxels thick (poles, fences, signs): "
                    "widened to 0.72 voxel, every voxel one of whose corners they reach (the default; 5.3 voxels per "
                    "layer for a pole), or overlap, the voxels they pass through (2-4, like the real sample's poles)")

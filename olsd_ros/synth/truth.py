@@ -55,6 +55,7 @@ def _paint(ranks: np.ndarray, axes: list[np.ndarray], solids: Primitives, chosen
     where any of its n x n x n sub-samples, which fill the cell from its point on, is inside."""
     rot, origin = pose[:3, :3], pose[:3, 3]
     offsets = (np.arange(samples) + 0.5) / samples * spec.voxel_size if samples > 1 else np.zeros(1)
+    off = np.stack(np.meshgrid(offsets, offsets, offsets, indexing="ij"), -1).reshape(-1, 3)
     lo_w, hi_w = solids.world_aabb()
     for p in np.nonzero(chosen)[0][np.argsort(to_rank[solids.label[chosen]], kind="stable")]:
         box_w = np.stack(np.meshgrid(*zip(lo_w[p] - min_half, hi_w[p] + min_half, strict=True), indexing="ij"),
@@ -66,7 +67,6 @@ def _paint(ranks: np.ndarray, axes: list[np.ndarray], solids: Primitives, chosen
         if (hi <= lo).any():
             continue
         cell = np.stack(np.meshgrid(*(axes[a][lo[a]:hi[a]] for a in range(3)), indexing="ij"), -1)
-        off = np.stack(np.meshgrid(offsets, offsets, offsets, indexing="ij"), -1).reshape(-1, 3)
         sub = cell[..., None, :] + off
         local = to_local(sub.reshape(-1, 3) @ rot.T + origin, solids.center[p], float(solids.yaw[p]))
         size = solids.size[p]
