@@ -125,7 +125,7 @@ def _defaults(model_dir: str | Path) -> tuple[Path, dict | None]:
         raise OlsdError(f"{path}: not YAML ({exc})") from None
     if not isinstance(values, dict):
         raise OlsdError(f"{path}: must be a mapping (structure_steps, latent_steps, generation_structure_steps, "
-                       "generation_latent_steps, carving_margin, front_end_fill)")
+                       "generation_latent_steps, carving_margin, front_end_fill, decoder_bf16)")
     return path, values
 
 
@@ -177,3 +177,15 @@ def front_end_fill(model_dir: str | Path) -> bool:
     if not isinstance(fill, bool):
         raise OlsdError(f"{path}: front_end_fill must be true or false, got {fill!r}")
     return fill
+
+
+def decoder_bf16(model_dir: str | Path) -> bool:
+    """Whether the model dir's VAE runs its patch decoder in bfloat16 (`decoder_bf16` of its defaults.yaml,
+    default false; applied only where the device supports bf16 natively: GraphVAE.use_bf16_decoding). Its
+    refinement head must have been trained on completions decoded the same way. OlsdError naming the file when
+    it is not a boolean."""
+    path, values = _defaults(model_dir)
+    low = False if values is None else values.get("decoder_bf16", False)
+    if not isinstance(low, bool):
+        raise OlsdError(f"{path}: decoder_bf16 must be true or false, got {low!r}")
+    return low

@@ -40,6 +40,7 @@ from olsd_ros.models_dir import (
     STAGES,
     carving_margin,
     check_model_dir,
+    decoder_bf16,
     default_steps,
     front_end_fill,
     generation_steps,
@@ -130,6 +131,7 @@ class CompletionPipeline:
             spec = get_spec(str(structure.spec))
         with describes_weights(dirs["vae"]):
             vae = load_vae(dirs["vae"], dev, spec.name)
+        vae.use_bf16_decoding(decoder_bf16(model_dir))
         with describes_weights(dirs["latent"]):
             latent = LatentModel.from_pretrained(dirs["latent"], dev, spec.name)
         latent.check_vae(dirs["vae"])

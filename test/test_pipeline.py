@@ -11,6 +11,7 @@ from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
+from olsd_ros.nn import bf16_supported
 from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI
@@ -147,6 +148,12 @@ def test_a_model_dir_takes_stages_named_in_stages_yaml(models, pipeline, scan, t
     a = shared.complete(points, None, SamplingOptions(2, 2, seed=3))
     b = pipeline.complete(points, None, SamplingOptions(2, 2, seed=3))
     assert "refine" in a.timings_ms and np.array_equal(a.grid, b.grid)
+    assert not shared.vae.patch_decoder.low_precision  # float32 unless defaults.yaml asks for bf16
+    (own / "defaults.yaml").write_text("decoder_bf16: true\n")
+    low = CompletionPipeline.from_pretrained(own, "cpu")
+    assert low.vae.patch_decoder.low_precision == bf16_supported(torch.device("cpu"))
+    c = low.complete(points, None, SamplingOptions(2, 2, seed=3))
+    assert c.grid.shape == a.grid.shape and (c.grid[a.grid > 0] > 0).mean() > 0.95
 
 
 def test_front_end_fill_adds_the_front_ends_completion_where_the_decoded_one_is_empty(models, pipeline, scan,

@@ -167,3 +167,42 @@ def test_a_wider_decoder_on_the_kept_encoder(tmp_path, capsys):
     assert wider.cfg.decoder_channel(6) == 2 * wider.cfg.channel(6)
     assert torch.equal(source.encode(grid)[0].mean, wider.encode(grid)[0].mean)
     capsys.readouterr()
+
+
+def test_bf16_patch_decoding_is_the_float32_map_at_inference_only(monkeypatch):
+    """low_precision: float32 logits close to the float32 decoder's (same argmax almost everywhere), training
+    untouched; use_bf16_decoding turns it on only where bf16_supported says the device runs bf16 natively."""
+    import olsd_ros.vae.model as vae_model
+    from olsd_ros.nn import PatchDecoder
+
+    torch.manual_seed(0)
+    decoder = PatchDecoder(32, 20, (4, 4, 1), hidden=32).eval()
+    z = torch.randn(512, 32)
+    with torch.no_grad():
+        full = decoder(z)
+        decoder.low_precision = True
+        low = decoder(z)
+    assert low.dtype == torch.float32 and low.shape == full.shape == (512, 20, 4, 4, 1)
+    assert not torch.equal(low, full)  # the GEMMs did run in bfloat16
+    assert (low - full).abs().max() < 0.05 * full.abs().max()
+    assert (low.argmax(1) == full.argmax(1)).float().mean() > 0.97
+    decoder.train()
+    assert torch.equal(decoder(z), full)  # training stays float32
+    model = GraphVAE(VAEConfig(20, (4, 4, 1), depth_stop=5, **{**TINY, "channels": (8, 16)}))
+    monkeypatch.setattr(vae_model, "bf16_supported", lambda device: False)
+    assert not model.use_bf16_decoding(True) and not model.patch_decoder.low_precision
+    monkeypatch.setattr(vae_model, "bf16_supported", lambda device: True)
+    assert model.use_bf16_decoding(True) and model.patch_decoder.low_precision
+    assert not model.use_bf16_decoding(False)
+
+
+def test_a_model_dirs_decoder_bf16_is_read_and_checked(tmp_path):
+    from olsd_ros.errors import OlsdError
+    from olsd_ros.models_dir import decoder_bf16
+
+    assert not decoder_bf16(tmp_path)  # no defaults.yaml: float32
+    (tmp_path / "defaults.yaml").write_text("decoder_bf16: true\n")
+    assert decoder_bf16(tmp_path)
+    (tmp_path / "defaults.yaml").write_text("decoder_bf16: yes please\n")
+    with pytest.raises(OlsdError, match="decoder_bf16 must be true or false"):
+        decoder_bf16(tmp_path)

@@ -88,6 +88,14 @@ class PatchEncoder(nn.Module):
         return self.mlp(h.flatten(1))
 
 
+def bf16_supported(device: torch.device) -> bool:
+    """Whether `device` runs bfloat16 GEMMs natively (a CUDA device that supports bf16, a CPU with AVX512-BF16
+    or AMX); elsewhere they are emulated and slower than float32."""
+    if device.type == "cuda":
+        return torch.cuda.is_bf16_supported()
+    return device.type == "cpu" and (torch.cpu._is_avx512_bf16_supported() or torch.cpu._is_amx_tile_supported())
+
+
 def patch_linear(conv: nn.Conv3d, patch: Patch) -> tuple[torch.Tensor, torch.Tensor]:
     """A 'same' conv over one patch as the dense linear map it is: weight [Cin * V, Cout * V] and bias [Cout * V]
     (V = px * py * pz voxels, channel-major flattening), read off the conv's response to the unit inputs."""
@@ -104,17 +112,25 @@ class PatchDecoder(nn.Module):
     The convs run as their dense per-patch matrices (patch_linear: the same map, gradients included; a patch of
     4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is 2-4x faster on CPU, forward and
     backward), and the logits come as a view of class-innermost storage (the argmax over classes reads contiguous
-    memory)."""
+    memory). With `low_precision` (inference only; set through `bf16_supported`) the GEMMs run in bfloat16 and
+    the logits come back as float32: about half the time on a CPU with AVX512-BF16 or AMX."""
 
     def __init__(self, in_c: int, num_classes: int, patch: Patch, hidden: int = 32):
         super().__init__()
         self.patch, self.hidden = patch, hidden
+        self.low_precision = False
         volume = patch[0] * patch[1] * patch[2]
         self.mlp = nn.Sequential(nn.Linear(in_c, hidden * 2), nn.SiLU(), nn.Linear(hidden * 2, hidden * volume))
         self.conv1 = _conv3d(hidden, hidden, patch)
         self.conv2 = _conv3d(hidden, num_classes, patch)
 
     def forward(self, z: torch.Tensor) -> torch.Tensor:
+        if self.low_precision and not self.training:
+            with torch.autocast(z.device.type, dtype=torch.bfloat16):
+                return self._logits(z).float()
+        return self._logits(z)
+
+    def _logits(self, z: torch.Tensor) -> torch.Tensor:
         h = F.silu(self.mlp(z))
         weight, bias = patch_linear(self.conv1, self.patch)
         h = F.silu(torch.addmm(bias, h, weight))

@@ -29,6 +29,7 @@ from olsd_ros.nn import (
     GraphUpsample,
     PatchDecoder,
     PatchEncoder,
+    bf16_supported,
     extract_patches,
     patches_at,
     scatter_patches,
@@ -138,6 +139,13 @@ class GraphVAE(nn.Module):
         self.split_heads = nn.ModuleDict({str(d): _split_head(dc(d)) for d in range(stop, DEPTH + 1)})
         hidden = cfg.decoder_patch_hidden or cfg.patch_hidden
         self.patch_decoder = PatchDecoder(dc(6), cfg.num_classes, cfg.patch, hidden)
+
+    def use_bf16_decoding(self, enabled: bool) -> bool:
+        """Run the patch decoder's GEMMs in bfloat16 at inference (`PatchDecoder.low_precision`) where the
+        device supports it natively; returns whether it now does."""
+        device = next(self.patch_decoder.parameters()).device
+        self.patch_decoder.low_precision = enabled and bf16_supported(device)
+        return self.patch_decoder.low_precision
 
     @property
     def resizable_keys(self) -> tuple[str, ...]:
