@@ -23,7 +23,7 @@ x0 estimate of pure noise is the prior's mean, not a scene (kitti: class-share T
 DEFAULTS_FILE = "defaults.yaml"
 SHARED_STAGES_FILE = "stages.yaml"
 """A model dir may take some stages from another one: `stages.yaml` beside its own stages maps a stage name to
-that stage's folder, relative to the model dir (models/ring32: vae: ../kitti/vae), instead of a copy."""
+that stage's folder, relative to the model dir (e.g. vae: ../kitti/vae), instead of a copy."""
 MASK_MODES = ("occupied", "tristate")
 COMPLETION_MASK_MODE = "tristate"
 """What the scan pins in the shipped setting: hit voxels and ray-carved free voxels (projective carving,

@@ -16,6 +16,7 @@ import yaml
 
 from olsd_ros.checkpoint import CheckpointError, sha256_of
 from olsd_ros.errors import OlsdError
+from olsd_ros.nn import bf16_supported
 from olsd_ros.pipeline import CompletionPipeline
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -178,11 +179,13 @@ def test_shipped_models_load_without_any_unpickling(monkeypatch):
     assert pipeline.spec.name == "kitti" and sum(p.numel() for p in pipeline.structure.unet.parameters()) > 1000
 
 
-def test_the_ring32_models_load_with_kitti_stages_named_in_stages_yaml():
+def test_the_ring32_models_load_with_their_head_on_the_vae_they_were_trained_on():
     ring32 = SHIPPED.parent / "ring32"
-    pipeline = CompletionPipeline.from_pretrained(ring32, "cpu")  # refuses its head if kitti's stages changed
-    assert pipeline.refiner is not None and pipeline.segmenter is not None
-    assert not (ring32 / "vae").exists() and pipeline.spec.name == "kitti"
+    pipeline = CompletionPipeline.from_pretrained(ring32, "cpu")  # refuses its head if a stage changed
+    assert pipeline.refiner is not None and pipeline.segmenter is not None and pipeline.spec.name == "kitti"
+    kitti = CompletionPipeline.from_pretrained(SHIPPED, "cpu")
+    assert pipeline.vae.encoder_sha256() == kitti.vae.encoder_sha256()  # kitti's wider decoder kept this encoder
+    assert kitti.vae.patch_decoder.low_precision == bf16_supported(torch.device("cpu"))  # kitti's decoder_bf16
 
 
 def test_no_unpickling_call_anywhere_in_the_package():

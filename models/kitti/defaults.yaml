@@ -15,3 +15,8 @@ generation_latent_steps: 100
 # the head was trained on such inputs (refine_kitti_fill.yaml, then refine_kitti_fill_keep.yaml) and decides which
 # to keep.
 front_end_fill: true
+# The VAE's patch decoder runs its GEMMs in bfloat16 where the device does natively (a CPU with AVX512-BF16 or
+# AMX, a CUDA GPU with bf16), float32 elsewhere: the same reconstruction (12 held-out frames: IoU 0.9202 -> 0.9205,
+# mIoU over the classes present 0.7048 -> 0.7051) in about half the decoder's time; the head was trained on such
+# completions (refine_kitti_next.yaml).
+decoder_bf16: true

@@ -2,7 +2,9 @@
 # part 6), the wider patch decoder (models/kitti/next_vae: its encoder is the shipped one, so the latents and stage
 # 2 stay valid) and bf16 decoding (defaults.yaml decoder_bf16: the patch decoder's GEMMs in bfloat16 where the CPU
 # runs them natively; same reconstruction, about half the decoder's time). The head is tied to the stages' sha256,
-# so it is continued on this pipeline's completions; from the shipped head, on the thin-truth pairs:
+# so it is continued on this pipeline's completions; from the shipped head, on the thin-truth pairs (shipped as
+# models/kitti/refine at the nineteenth stop, with the two candidates as vae/ and structure/: the commands below
+# name the dirs of revision 84e05db; today `data.model: models/kitti` is the same pipeline):
 #   mkdir -p runs/kitti_next && (cat models/kitti/defaults.yaml; echo 'decoder_bf16: true') \
 #     > runs/kitti_next/defaults.yaml && printf '%s\n' 'vae: ../../models/kitti/next_vae' 'structure: ../../models/candidates/structure_kitti_gen' \
 #     'latent: ../../models/kitti/latent' 'segment: ../../models/kitti/segment' > runs/kitti_next/stages.yaml

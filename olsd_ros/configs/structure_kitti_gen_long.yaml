@@ -3,11 +3,12 @@
 # true structures have closed building blocks and rows of crowns, with the dropped-condition MSE still falling
 # (0.278 -> 0.264 at t = 750). The same model and data continued in parts that fit a session (runs/ does not
 # survive a machine, so each part starts from the committed weights of the one before, fresh optimizer, its own
-# warmup and cosine): models/candidates/structure_kitti_gen holds the latest part's export (models/candidates/README.md).
+# warmup and cosine). Part 6 shipped as models/kitti/structure at the nineteenth stop (it was
+# models/candidates/structure_kitti_gen until then; models/candidates/README.md has the parts' record):
 #   olsd train structure --config olsd_ros/configs/structure_kitti_gen_long.yaml \
-#     --init-from models/candidates/structure_kitti_gen --seed SEED       # part N: seed 10 + N (part 2: 12)
-#   then copy runs/structure_kitti_gen_long/model/{config.yaml,model.safetensors} and metrics.jsonl (as
-#   metrics_partN.jsonl) into models/candidates/structure_kitti_gen
+#     --init-from models/kitti/structure --seed SEED       # part N: seed 10 + N (part 2: 12; part 8: 18)
+#   then runs/structure_kitti_gen_long/metrics.jsonl is metrics_partN.jsonl; a part that is ahead ships only
+#   with the kitti head retrained on its completions (refine_kitti_next.yaml)
 # (part 1 is structure_kitti_gen.yaml's run itself; data: that file's header.)
 # Judged by the bench's generation extras on the choice scenes (bench_generation_stage1.yaml, --models) and by
 # the completion on validation before it could ship.

@@ -17,6 +17,7 @@ model:
   patch_embed: 16
   patch_hidden: 16
   cross_depth: true
+  decoder_patch_hidden: 32
   loss:
     beta: 0.001
     split_weight: 1.0
@@ -49,12 +50,12 @@ model:
     encoder_sha256: 28140bea388785c293d85af535efeb7eb2000b9bc1ddb3fdbead3753143ecf30
 provenance:
   steps: 4000
-  seed: 24
-  wall_time_s: 6343.7
+  seed: 25
+  wall_time_s: 8822.7
   world_size: 1
   device: cpu
   data:
-    root: data/synth_kitti_train
+    root: data/synth_kitti_s1gen
     train_sequences:
     - '00'
     - '01'
@@ -86,11 +87,116 @@ provenance:
     - '27'
     - '28'
     - '29'
-    val_root: data/synth_kitti_val
+    - '30'
+    - '31'
+    - '32'
+    - '33'
+    - '34'
+    - '35'
+    - '100'
+    - '101'
+    - '102'
+    - '103'
+    - '104'
+    - '105'
+    - '106'
+    - '107'
+    - '108'
+    - '109'
+    - '110'
+    - '111'
+    - '112'
+    - '113'
+    - '114'
+    - '115'
+    - '116'
+    - '117'
+    - '118'
+    - '119'
+    - '120'
+    - '121'
+    - '122'
+    - '123'
+    - '124'
+    - '125'
+    - '126'
+    - '127'
+    - '128'
+    - '129'
+    - '130'
+    - '131'
+    - '132'
+    - '133'
+    - '134'
+    - '135'
+    - '136'
+    - '137'
+    - '138'
+    - '139'
+    - '140'
+    - '141'
+    - '142'
+    - '143'
+    - '144'
+    - '145'
+    - '146'
+    - '147'
+    - '148'
+    - '149'
+    - '150'
+    - '151'
+    - '152'
+    - '153'
+    - '154'
+    - '155'
+    - '156'
+    - '157'
+    - '158'
+    - '159'
+    - '160'
+    - '161'
+    - '162'
+    - '163'
+    - '164'
+    - '165'
+    - '166'
+    - '167'
+    - '168'
+    - '169'
+    - '170'
+    - '171'
+    - '172'
+    - '173'
+    - '174'
+    - '175'
+    - '176'
+    - '177'
+    - '178'
+    - '179'
+    - '180'
+    - '181'
+    - '182'
+    - '183'
+    - '184'
+    - '185'
+    - '186'
+    - '187'
+    - '188'
+    - '189'
+    - '190'
+    - '191'
+    - '192'
+    - '193'
+    - '194'
+    - '195'
+    - '196'
+    - '197'
+    - '198'
+    - '199'
+    val_root: data/synth_kitti_mix
     val_sequences:
-    - '00'
-    - '01'
-    - '02'
+    - '44'
+    - '45'
     crop:
     - 128
     - 128
@@ -102,7 +208,7 @@ provenance:
     betas:
     - 0.9
     - 0.99
-    warmup_steps: 50
+    warmup_steps: 100
     grad_clip: 1.0
     ema_decay: 0.995
     num_workers: 0
@@ -110,14 +216,15 @@ provenance:
     ckpt_every: 100
     log_every: 10
     eval_batches: 3
-  git_revision: b91c9cd2919cfd7eaa3ee0de942cd9f8d2fe9e4e
+    max_wall_s: null
+  git_revision: e011c4a5e2685bcfc95320e6714912f5d13c1090
   torch: 2.13.0+cpu
-  date: '2026-12-19T21:01:29Z'
+  date: '2026-12-20T06:37:47Z'
   init_from:
     dir: models/kitti/vae
-    sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
-    steps: 2000
-    wall_time_s: 4183.9
+    sha256: 72da38276dceb25045dacfc1a5145c523f18a415b24489992248f0e93858ab05
+    steps: 4000
+    wall_time_s: 6343.7
     data:
       root: data/synth_kitti_train
       train_sequences:
@@ -127,6 +234,30 @@ provenance:
       - '03'
       - '04'
       - '05'
+      - '06'
+      - '07'
+      - 08
+      - 09
+      - '10'
+      - '11'
+      - '12'
+      - '13'
+      - '14'
+      - '15'
+      - '16'
+      - '17'
+      - '18'
+      - '19'
+      - '20'
+      - '21'
+      - '22'
+      - '23'
+      - '24'
+      - '25'
+      - '26'
+      - '27'
+      - '28'
+      - '29'
       val_root: data/synth_kitti_val
       val_sequences:
       - '00'
@@ -137,9 +268,9 @@ provenance:
       - 128
     init_from:
       dir: models/kitti/vae
-      sha256: 4f24b9fb4d4aa4f1dc2380aad4ff78445deaf1be4349ed9aa7de27eb876be84e
-      steps: 800
-      wall_time_s: 1304.0
+      sha256: 210a949a9323e0a6b76ceca40df17e896b4381ba54e0000e734d6458df460334
+      steps: 2000
+      wall_time_s: 4183.9
       data:
         root: data/synth_kitti_train
         train_sequences:
@@ -157,8 +288,38 @@ provenance:
         crop:
         - 128
         - 128
-      init_from: null
+      init_from:
+        dir: models/kitti/vae
+        sha256: 4f24b9fb4d4aa4f1dc2380aad4ff78445deaf1be4349ed9aa7de27eb876be84e
+        steps: 800
+        wall_time_s: 1304.0
+        data:
+          root: data/synth_kitti_train
+          train_sequences:
+          - '00'
+          - '01'
+          - '02'
+          - '03'
+          - '04'
+          - '05'
+          val_root: data/synth_kitti_val
+          val_sequences:
+          - '00'
+          - '01'
+          - '02'
+          crop:
+          - 128
+          - 128
+        init_from: null
+    fresh:
+    - patch_decoder.conv1.bias
+    - patch_decoder.conv1.weight
+    - patch_decoder.conv2.weight
+    - patch_decoder.mlp.0.bias
+    - patch_decoder.mlp.0.weight
+    - patch_decoder.mlp.2.bias
+    - patch_decoder.mlp.2.weight
 format_version: 1
 weights:
   file: model.safetensors
-  sha256: 72da38276dceb25045dacfc1a5145c523f18a415b24489992248f0e93858ab05
+  sha256: 77936aeb08d6d57b4bc56e47f4e247f799972f178f8fc76b340ab9c8251e7789
