@@ -38,8 +38,9 @@ def run_eval(args: argparse.Namespace) -> int:
     model_dir = stage_dir(args.model, "vae")
     spec = get_spec(str(read_config(model_dir).get("spec")))
     model = load_vae(model_dir, device, spec.name)
-    low = (args.decoder_precision == "bfloat16" or args.decoder_precision == "auto" and model_dir != Path(args.model)
-           and decoder_bf16(args.model))
+    low = {"float32": False, "bfloat16": True}.get(args.decoder_precision)
+    if low is None:  # auto: a pipeline dir's setting, float32 for a stage dir
+        low = model_dir != Path(args.model) and decoder_bf16(args.model)
     if low and not model.use_bf16_decoding(True):
         print(f"note: {device} has no native bfloat16 GEMMs; the patch decoder runs in float32", file=sys.stderr)
     low = model.patch_decoder.low_precision
