@@ -17,6 +17,14 @@ class ConfigError(OlsdError):
     """A training config is missing a key, has an unknown one, or a value of the wrong kind."""
 
 
+def bf16_supported(device: torch.device) -> bool:
+    """Whether `device` runs bfloat16 GEMMs natively (a CUDA device that supports bf16, a CPU with AVX512-BF16
+    or AMX); elsewhere they are emulated and slower than float32."""
+    if device.type == "cuda":
+        return torch.cuda.is_bf16_supported()
+    return device.type == "cpu" and (torch.cpu._is_avx512_bf16_supported() or torch.cpu._is_amx_tile_supported())
+
+
 def resolve_device(name: str) -> torch.device:
     """'auto' -> cuda when available else cpu; otherwise the named device (error if CUDA is absent)."""
     if name == "auto":

@@ -15,8 +15,8 @@ import torch
 import yaml
 
 from olsd_ros.checkpoint import CheckpointError, sha256_of
+from olsd_ros.config import bf16_supported
 from olsd_ros.errors import OlsdError
-from olsd_ros.nn import bf16_supported
 from olsd_ros.pipeline import CompletionPipeline
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -7,11 +7,11 @@ import pytest
 import torch
 
 from olsd_ros.cli.main import main
+from olsd_ros.config import bf16_supported
 from olsd_ros.data import semantickitti as sk
 from olsd_ros.errors import DataFormatError, OlsdError
 from olsd_ros.grid import carving
 from olsd_ros.grid import voxelize as vz
-from olsd_ros.nn import bf16_supported
 from olsd_ros.options import SamplingOptions
 from olsd_ros.pipeline import CompletionPipeline
 from olsd_ros.spec import KITTI

@@ -7,12 +7,12 @@ from olsd_ros.nn.blocks import GraphResBlock, TimestepResBlock
 from olsd_ros.nn.embedding import timestep_embedding
 from olsd_ros.nn.graph_conv import NUM_EDGE_TYPES, GraphConv, GraphLinear, typed_mean, with_node_type
 from olsd_ros.nn.norm import GraphGroupNorm
-from olsd_ros.nn.patch import PatchDecoder, PatchEncoder, bf16_supported, extract_patches, patches_at, scatter_patches
+from olsd_ros.nn.patch import PatchDecoder, PatchEncoder, extract_patches, patches_at, scatter_patches
 from olsd_ros.nn.resample import GraphDownsample, GraphPool, GraphResample, GraphUnpool, GraphUpsample
 
 __all__ = [
     "NUM_EDGE_TYPES", "GraphConv", "GraphDownsample", "GraphGroupNorm", "GraphLinear", "GraphPool",
     "GraphResBlock", "GraphResample", "GraphUnpool", "GraphUpsample", "PatchDecoder", "PatchEncoder",
-    "TimestepResBlock", "bf16_supported", "extract_patches", "patches_at", "scatter_patches", "timestep_embedding",
-    "typed_mean", "with_node_type",
+    "TimestepResBlock", "extract_patches", "patches_at", "scatter_patches", "timestep_embedding", "typed_mean",
+    "with_node_type",
 ]

@@ -88,14 +88,6 @@ class PatchEncoder(nn.Module):
         return self.mlp(h.flatten(1))
 
 
-def bf16_supported(device: torch.device) -> bool:
-    """Whether `device` runs bfloat16 GEMMs natively (a CUDA device that supports bf16, a CPU with AVX512-BF16
-    or AMX); elsewhere they are emulated and slower than float32."""
-    if device.type == "cuda":
-        return torch.cuda.is_bf16_supported()
-    return device.type == "cpu" and (torch.cpu._is_avx512_bf16_supported() or torch.cpu._is_amx_tile_supported())
-
-
 def patch_linear(conv: nn.Conv3d, patch: Patch) -> tuple[torch.Tensor, torch.Tensor]:
     """A 'same' conv over one patch as the dense linear map it is: weight [Cin * V, Cout * V] and bias [Cout * V]
     (V = px * py * pz voxels, channel-major flattening), read off the conv's response to the unit inputs."""
@@ -112,8 +104,9 @@ class PatchDecoder(nn.Module):
     The convs run as their dense per-patch matrices (patch_linear: the same map, gradients included; a patch of
     4 x 4 x 1 voxels is too small for a conv kernel to be efficient, the GEMM is 2-4x faster on CPU, forward and
     backward), and the logits come as a view of class-innermost storage (the argmax over classes reads contiguous
-    memory). With `low_precision` (inference only; set through `bf16_supported`) the GEMMs run in bfloat16 and
-    the logits come back as float32: about half the time on a CPU with AVX512-BF16 or AMX."""
+    memory). With `low_precision` (inference only; GraphVAE.use_bf16_decoding sets it where
+    config.bf16_supported) the GEMMs run in bfloat16 and the logits come back as float32: about half the time
+    on a CPU with AVX512-BF16 or AMX."""
 
     def __init__(self, in_c: int, num_classes: int, patch: Patch, hidden: int = 32):
         super().__init__()

@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import torch
 from torch import nn
 
+from olsd_ros.config import bf16_supported
 from olsd_ros.nn import (
     GraphConv,
     GraphGroupNorm,
@@ -29,7 +30,6 @@ from olsd_ros.nn import (
     GraphUpsample,
     PatchDecoder,
     PatchEncoder,
-    bf16_supported,
     extract_patches,
     patches_at,
     scatter_patches,
