@@ -105,7 +105,7 @@ def test_peak_rss_during_sees_a_200_mb_allocation():
 
 
 def test_ground_coverage_and_class_share_distance_known_values():
-    from olsd_ros.bench.generation import ground_coverage, readable_stats
+    from olsd_ros.bench.generation import ground_coverage, readable_stats, upright_coverage
 
     a = np.zeros((1, 4, 4, 10), np.uint8)
     a[0, :2, :, 3] = 9          # half the columns have a floor at layer 3 (the lowest occupied)
@@ -117,3 +117,6 @@ def test_ground_coverage_and_class_share_distance_known_values():
     assert stats["ground_coverage_reference"] == pytest.approx(1.0)
     assert stats["class_share_tv"] == pytest.approx(1 / 9)  # a: 8/9 road + 1/9 car, b: all road
     assert ground_coverage(np.zeros_like(a), 0.2) == 0.0
+    assert upright_coverage(a, 0.2, above_m=1.0) == pytest.approx(1 / 16)  # the voxel 1 m up, in 1 of 16 columns
+    assert upright_coverage(a, 0.2, above_m=1.2) == 0.0
+    assert stats["upright_coverage"] == pytest.approx(0.0) and stats["upright_coverage_reference"] == 0.0

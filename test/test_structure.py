@@ -180,6 +180,23 @@ def test_bottleneck_attention_starts_as_identity_and_sees_the_whole_grid():
         SelfAttention3d(6, heads=4)
 
 
+def test_deeper_unet_starts_from_a_shallower_one_unchanged():
+    torch.manual_seed(0)
+    plain = StructureUNet((4, 8), 1, cond_channels=3, groups=4)
+    for p in plain.parameters():
+        torch.nn.init.normal_(p, std=0.1)
+    deeper = StructureUNet((4, 8), 2, cond_channels=3, groups=4)
+    missing, unexpected = deeper.load_state_dict(plain.state_dict(), strict=False)
+    assert sorted(missing) == sorted(deeper.optional_keys) and not unexpected
+    assert {k.split(".")[2] for k in deeper.optional_keys} == {"1"}  # only the second block of each level
+    x, t, cond = torch.randn(2, 1, 8, 8, 4), torch.tensor([10, 500]), torch.randn(2, 3, 8, 8, 4)
+    with torch.no_grad():
+        assert torch.allclose(deeper(x, t, cond), plain(x, t, cond), atol=1e-6)
+        for p in deeper.up_blocks[0][1].conv2.parameters():
+            torch.nn.init.normal_(p, std=0.1)
+        assert not torch.allclose(deeper(x, t, cond), plain(x, t, cond), atol=1e-3)  # the new block is live
+
+
 def test_config_errors(dataset_root):
     with pytest.raises(ConfigError, match="chanels"):
         StructureTask(load_config(TINY, {"model": {"chanels": [4, 8]}}))

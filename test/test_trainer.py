@@ -45,6 +45,17 @@ def test_max_wall_s_stops_evaluates_and_exports_early(tmp_path):
     assert load_model(model_dir, "toy")[0]["provenance"]["steps"] == 60
 
 
+def test_train_overrides_replace_the_budget_and_are_checked(tmp_path):
+    path = write_config(tmp_path / "c.yaml", tmp_path / "run")
+    assert load_config(path).train.max_wall_s is None
+    cfg = load_config(path, {"seed": 9}, {"max_wall_s": 120.0, "steps": None})
+    assert cfg.train.max_wall_s == 120.0 and cfg.train.steps == 60 and cfg.seed == 9
+    with pytest.raises(ConfigError, match="max_wall_s"):
+        load_config(path, None, {"max_wall_s": 0})
+    with pytest.raises(ConfigError, match="max_wall_s"):
+        load_config(path, None, {"max_wall_s": -5})
+
+
 def test_sampler_is_seeded_sharded_and_resumable():
     full = VirtualIndexSampler(10, seed=1)
     it = iter(full)

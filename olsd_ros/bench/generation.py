@@ -137,9 +137,9 @@ def generate_scenes(pipeline: CompletionPipeline, samples: int, structure_steps:
     return np.stack(grids), timings
 
 
-def ground_coverage(grids: np.ndarray, voxel_size: float, height_m: float = 1.0) -> float:
-    """Share of (x, y) columns of grids uint8 [N, X, Y, Z] with an occupied voxel in the lowest `height_m` metres
-    above each scene's lowest occupied layer (a street or a room has a floor almost everywhere)."""
+def _column_share(grids: np.ndarray, voxel_size: float, from_m: float, to_m: float | None) -> float:
+    """Mean over grids uint8 [N, X, Y, Z] of the share of (x, y) columns with an occupied voxel between `from_m`
+    and `to_m` metres (None: the top) above each scene's lowest occupied layer (0 for an empty scene)."""
     occupied = (grids != 0) & (grids != IGNORE)
     shares = []
     for occ in occupied:
@@ -147,9 +147,22 @@ def ground_coverage(grids: np.ndarray, voxel_size: float, height_m: float = 1.0)
         if not layers.size:
             shares.append(0.0)
             continue
-        low = layers[0]
-        shares.append(float(occ[:, :, low:low + max(1, round(height_m / voxel_size))].any(axis=2).mean()))
+        lo = layers[0] + round(from_m / voxel_size)
+        hi = None if to_m is None else layers[0] + max(1, round(to_m / voxel_size))
+        shares.append(float(occ[:, :, lo:hi].any(axis=2).mean()))
     return float(np.mean(shares))
+
+
+def ground_coverage(grids: np.ndarray, voxel_size: float, height_m: float = 1.0) -> float:
+    """Share of (x, y) columns of grids uint8 [N, X, Y, Z] with an occupied voxel in the lowest `height_m` metres
+    above each scene's lowest occupied layer (a street or a room has a floor almost everywhere)."""
+    return _column_share(grids, voxel_size, 0.0, height_m)
+
+
+def upright_coverage(grids: np.ndarray, voxel_size: float, above_m: float = 2.0) -> float:
+    """Share of (x, y) columns of grids uint8 [N, X, Y, Z] with an occupied voxel `above_m` metres or more above
+    each scene's lowest occupied layer: what stands up (walls, crowns, poles; not cars or the ground)."""
+    return _column_share(grids, voxel_size, above_m, None)
 
 
 def class_shares(grids: np.ndarray, num_classes: int) -> np.ndarray:
@@ -161,10 +174,13 @@ def class_shares(grids: np.ndarray, num_classes: int) -> np.ndarray:
 
 def readable_stats(generated: np.ndarray, reference: np.ndarray, num_classes: int,
                    voxel_size: float) -> dict[str, float]:
-    """Ground coverage of both sets and the total-variation distance of their class shares (0 = same mix)."""
+    """Ground and upright coverage of both sets and the total-variation distance of their class shares (0 = same
+    mix)."""
     tv = 0.5 * float(np.abs(class_shares(generated, num_classes) - class_shares(reference, num_classes)).sum())
     return {"ground_coverage": ground_coverage(generated, voxel_size),
-            "ground_coverage_reference": ground_coverage(reference, voxel_size), "class_share_tv": tv}
+            "ground_coverage_reference": ground_coverage(reference, voxel_size),
+            "upright_coverage": upright_coverage(generated, voxel_size),
+            "upright_coverage_reference": upright_coverage(reference, voxel_size), "class_share_tv": tv}
 
 
 def score_scenes(vae: GraphVAE, generated: np.ndarray, reference: np.ndarray, floor: np.ndarray | None = None,

@@ -104,20 +104,21 @@ def _scene_tables(scene: str, rows: dict[str, dict[str, Any]]) -> list[str]:
 
 def _generation_table(scene: str, gen: dict[str, Any]) -> list[str]:
     lines = ["", f"## Generation: {scene}", "", f"Feature: {gen.get('feature', '-')}.", "",
-             "Ground coverage: share of columns occupied in the lowest metre (held-out scenes in brackets); class "
-             "TV: total-variation distance of the class shares to the held-out scenes'.", "",
-             "| set | DDIM steps | MMD^2 (RBF) | KID (mean +- std) | ground coverage % | class TV | scenes | "
-             "ms / scene |", "|---|---|---|---|---|---|---|---|"]
+             "Ground coverage: share of columns occupied in the lowest metre; upright: share of columns occupied 2 m "
+             "or more above the ground (walls, crowns, poles); held-out scenes in brackets. Class TV: "
+             "total-variation distance of the class shares to the held-out scenes'.", "",
+             "| set | DDIM steps | MMD^2 (RBF) | KID (mean +- std) | ground coverage % | upright % | class TV | "
+             "scenes | ms / scene |", "|---|---|---|---|---|---|---|---|---|"]
     for name, g in gen.items():
         if isinstance(g, dict) and "mmd" in g:
-            ground = (f"{_pct(g['ground_coverage'])} ({_pct(g['ground_coverage_reference'])})"
-                      if "ground_coverage" in g else "-")
+            ground, upright = (f"{_pct(g[k])} ({_pct(g[k + '_reference'])})" if k in g else "-"
+                               for k in ("ground_coverage", "upright_coverage"))
             tv = f"{g['class_share_tv']:.3f}" if "class_share_tv" in g else "-"
             steps = (f"{g['structure_steps'] if g['structure_steps'] is not None else 'given'} + {g['latent_steps']}"
                      if "structure_steps" in g else "-")
             spread = "n/a" if g["kid_std"] is None else f"{g['kid_std']:.4f}"  # None: every subset was the whole set
             lines.append(f"| {name} | {steps} | {g['mmd']:.4f} | {g['kid_mean']:.4f} +- {spread} | "
-                         f"{ground} | {tv} | {g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")
+                         f"{ground} | {upright} | {tv} | {g.get('samples', '-')} | {_ms(g.get('ms_per_scene'))} |")
     lines += [""] + [f"- {name}: {g}" for name, g in gen.items() if isinstance(g, str) and name != "feature"]
     return lines
 

@@ -31,6 +31,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--device", help="auto, cpu or cuda[:N] (overrides the config)")
     p.add_argument("--seed", type=int, help="run seed (overrides the config's: e.g. a second run of a config "
                                             "continued from its first one's weights, on other crops)")
+    p.add_argument("--max-wall-s", type=float, metavar="S",
+                   help="stop (evaluate, save, export) once the steps took S seconds (overrides the config's "
+                        "train.max_wall_s: a part that fits the time left)")
     p.add_argument("--resume", action="store_true", help="continue from OUT/train_state if present")
     p.add_argument("--init-from", metavar="STAGE_DIR",
                    help="start from a trained model of this stage (e.g. models/kitti/vae); fresh optimizer")
@@ -48,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     from olsd_ros.train.config import load_config
     from olsd_ros.train.trainer import Trainer
 
-    cfg = load_config(args.config, {"out": args.out, "device": args.device, "seed": args.seed})
+    cfg = load_config(args.config, {"out": args.out, "device": args.device, "seed": args.seed},
+                      {"max_wall_s": args.max_wall_s})
     if cfg.stage != args.stage:
         raise ConfigError(f"{args.config}: stage is {cfg.stage!r}, but `olsd train {args.stage}` was asked")
     module, name = TASKS[args.stage].split(":")

@@ -3,6 +3,7 @@
 Levels: `channels[i]` at resolution grid / 2^i (stride-2 conv down, nearest-upsample + conv up), skip
 concatenation per level, two residual blocks in the middle, optionally with self-attention over every cell of the
 lowest level between them (`attention`: the whole scene in one step, where the convolutions see a few cells).
+A U-Net with more blocks per level or attention can start from a trained smaller one (`optional_keys`).
 (32, 64, 128) works at 32x32x16, 16x16x8 and 8x8x4.
 """
 
@@ -120,9 +121,12 @@ class StructureUNet(nn.Module):
 
     @property
     def optional_keys(self) -> tuple[str, ...]:
-        """State-dict keys a U-Net with attention may lack when it starts from one without (--init-from): the
-        attention block, whose zero output projection leaves the trained U-Net's output unchanged."""
-        return tuple(k for k in self.state_dict() if k.startswith("mid_attention."))
+        """State-dict keys a grown U-Net may lack when it starts from a smaller one (--init-from): the attention
+        block (its zero output projection) and every level's blocks after the first (same channels in and out,
+        so an identity skip, and a zero last conv): both leave the trained U-Net's output unchanged."""
+        grown = tuple(f"{part}.{i}.{b}." for part in ("down_blocks", "up_blocks")
+                      for i in range(len(self.channels)) for b in range(1, len(self.down_blocks[0])))
+        return tuple(k for k in self.state_dict() if k.startswith(("mid_attention.", *grown)))
 
     def check_shape(self, x: torch.Tensor) -> None:
         factor = 2 ** (len(self.channels) - 1)

@@ -48,8 +48,10 @@ class TrainConfig:
         return d
 
 
-def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> TrainConfig:
-    """Parse a YAML training config; `overrides` replace top-level keys (e.g. out, device)."""
+def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
+                train_overrides: dict[str, Any] | None = None) -> TrainConfig:
+    """Parse a YAML training config; `overrides` replace top-level keys (e.g. out, device), `train_overrides`
+    keys of its `train` section (e.g. max_wall_s); None values leave the config's."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: no such config file")
@@ -61,6 +63,9 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Tr
     if "stage" not in raw:
         raise ConfigError(f"{path}: missing 'stage' (vae, structure or latent)")
     train = raw.pop("train", {}) or {}
+    train.update({k: v for k, v in (train_overrides or {}).items() if v is not None})
+    if train.get("max_wall_s") is not None and not train["max_wall_s"] > 0:
+        raise ConfigError(f"{path}: train.max_wall_s must be a number of seconds > 0, got {train['max_wall_s']}")
     try:
         cfg = dataclass_from(TrainConfig, raw, str(path))
         cfg.train = dataclass_from(OptimConfig, train, f"{path}: train")
