@@ -7,11 +7,12 @@
 #   olsd train structure --config olsd_ros/configs/structure_kitti_gen_deep.yaml --init-from models/kitti/structure
 # Data (data/synth_kitti_s1deep: links; validation street 05 as the long run's):
 #   olsd synth --preset kitti --seed 150 --sequences 100 --frames 1 --gt-every 1 --out data/synth_kitti_streets150
-#   olsd synth --preset kitti --seed 150 --first 100 --sequences 100 --frames 1 --gt-every 1 --out data/synth_kitti_streets150
+#   olsd synth --preset kitti --seed 151 --sequences 100 --frames 1 --gt-every 1 --out data/synth_kitti_streets151
 #   (data/synth_kitti_train: the floor street 05; data/synth_kitti_thin: refine_kitti_thin.yaml's header)
 #   mkdir -p data/synth_kitti_s1deep/sequences && cd data/synth_kitti_s1deep/sequences
 #   ln -sfn ../../synth_kitti_train/sequences/05 05
-#   for i in $(seq 0 199); do ln -sfn ../../synth_kitti_streets150/sequences/$(printf %02d $i) $((100 + i)); done
+#   for i in $(seq -w 0 99); do ln -sfn ../../synth_kitti_streets150/sequences/$i 1$i; done
+#   for i in $(seq -w 0 99); do ln -sfn ../../synth_kitti_streets151/sequences/$i 2$i; done
 #   for i in $(seq -w 0 13) 30 31 32 33 34 35; do ln -sfn ../../synth_kitti_thin/sequences/$i 3$i; done
 # Judged as the long run's parts: bench_generation_stage1_wide.yaml (--models, a dir with this as structure),
 # then the completion on validation before it could ship.
@@ -40,7 +41,7 @@ model:
   cond_dropout: 0.5
   eval: {timesteps: [50, 250, 500, 750], samples: 2, steps: 5}
 train:
-  steps: 2000
+  steps: 5000                     # about 1 step/s on one thread: ~85 min
   batch_size: 4
   lr: 0.0002
   weight_decay: 0.01
@@ -52,4 +53,4 @@ train:
   ckpt_every: 100
   log_every: 25
   eval_batches: 3
-  max_wall_s: 2400                # a part's budget in a session: stop there (evaluated, saved, exported)
+  max_wall_s: 5400                # a part's budget in a session: stop there (evaluated, saved, exported)
